@@ -1,0 +1,36 @@
+//! `treadwear bench <what>`: benchmarks that print figures.
+
+use crate::error::Result;
+
+/// Arguments of `treadwear bench`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub what: What,
+}
+
+/// Which benchmark.
+#[derive(Debug, clap::Subcommand)]
+pub enum What {
+    /// Photo -> contour accuracy and speed on generated cases.
+    Contour(crate::bench::contour::Args),
+    /// Photo-pair alignment and photo-derived wear.
+    Photos(crate::bench::photos::Args),
+    /// Meshing speed and quality.
+    Mesh(crate::bench::mesh::Args),
+    /// Gauss-point material update speed.
+    Material(crate::bench::material::Args),
+    /// FE solver runs and CalculiX comparison.
+    Fe(crate::bench::fe::Args),
+}
+
+/// Run `treadwear bench`.
+pub fn run(args: &Args) -> Result<()> {
+    match &args.what {
+        What::Contour(a) => crate::bench::contour::run(a),
+        What::Photos(a) => crate::bench::photos::run(a),
+        What::Mesh(a) => crate::bench::mesh::run(a),
+        What::Material(a) => crate::bench::material::run(a),
+        What::Fe(a) => crate::bench::fe::run(a),
+    }
+}

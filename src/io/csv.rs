@@ -1,0 +1,155 @@
+//! Minimal CSV reader for the numeric tables of `FORMATS.md`: a header line,
+//! comma-separated values, `#` comment lines and blank lines skipped. Every
+//! error names the file, the 1-based line and the column.
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// A parsed CSV table: header names and raw string cells with their line numbers.
+#[derive(Debug, Clone)]
+pub struct CsvTable {
+    /// File the table was read from (for error messages).
+    pub file: PathBuf,
+    /// Column names, trimmed.
+    pub header: Vec<String>,
+    /// Rows as (1-based line number, cells).
+    pub rows: Vec<(usize, Vec<String>)>,
+}
+
+/// Read a CSV file. Fails if the file is missing, empty, or a row has a
+/// different number of cells than the header.
+pub fn read_csv(path: &Path) -> Result<CsvTable> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    CsvTable::parse(&text, path)
+}
+
+impl CsvTable {
+    /// Parse CSV text; `file` is used in error messages only.
+    pub fn parse(text: &str, file: &Path) -> Result<Self> {
+        let mut header: Option<Vec<String>> = None;
+        let mut rows = Vec::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line_no = i + 1;
+            let line = raw.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let cells: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
+            match &header {
+                None => header = Some(cells),
+                Some(h) => {
+                    if cells.len() != h.len() {
+                        return Err(Error::Csv {
+                            file: file.to_path_buf(),
+                            line: line_no,
+                            column: "*".into(),
+                            reason: format!(
+                                "expected {} comma-separated values (header: {}), found {}",
+                                h.len(),
+                                h.join(","),
+                                cells.len()
+                            ),
+                        });
+                    }
+                    rows.push((line_no, cells));
+                }
+            }
+        }
+        let header = header.ok_or_else(|| Error::Csv {
+            file: file.to_path_buf(),
+            line: 1,
+            column: "*".into(),
+            reason: "file has no header line".into(),
+        })?;
+        Ok(CsvTable {
+            file: file.to_path_buf(),
+            header,
+            rows,
+        })
+    }
+
+    /// Index of a column by name, or an error listing the columns found.
+    pub fn column(&self, name: &str) -> Result<usize> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| Error::Csv {
+                file: self.file.clone(),
+                line: 1,
+                column: name.into(),
+                reason: format!(
+                    "required column is missing (found: {})",
+                    self.header.join(",")
+                ),
+            })
+    }
+
+    /// Index of an optional column.
+    pub fn optional_column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+
+    /// All values of a numeric column as finite f64, or an error naming the line.
+    pub fn f64_column(&self, name: &str) -> Result<Vec<f64>> {
+        let c = self.column(name)?;
+        self.rows
+            .iter()
+            .map(|(line, cells)| self.parse_f64(*line, name, &cells[c]))
+            .collect()
+    }
+
+    /// Parse one cell as a finite f64.
+    pub fn parse_f64(&self, line: usize, column: &str, cell: &str) -> Result<f64> {
+        let v: f64 = cell.parse().map_err(|_| Error::Csv {
+            file: self.file.clone(),
+            line,
+            column: column.into(),
+            reason: format!("'{cell}' is not a number"),
+        })?;
+        if !v.is_finite() {
+            return Err(Error::Csv {
+                file: self.file.clone(),
+                line,
+                column: column.into(),
+                reason: format!("value '{cell}' is not finite"),
+            });
+        }
+        Ok(v)
+    }
+
+    /// Build a CSV error at a given line.
+    pub fn error(&self, line: usize, column: &str, reason: impl Into<String>) -> Error {
+        Error::Csv {
+            file: self.file.clone(),
+            line,
+            column: column.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_comments_and_names_bad_line() {
+        let t = CsvTable::parse("# c\nx,y\n1,2\n\n3,abc\n", Path::new("t.csv")).unwrap();
+        assert_eq!(t.header, vec!["x", "y"]);
+        assert_eq!(t.f64_column("x").unwrap(), vec![1.0, 3.0]);
+        let e = t.f64_column("y").unwrap_err().to_string();
+        assert!(e.contains("t.csv:5") && e.contains("'y'"), "{e}");
+        let e = t.column("z").unwrap_err().to_string();
+        assert!(e.contains("missing"), "{e}");
+        let e = t.f64_column("x");
+        assert!(e.is_ok());
+        let nan = CsvTable::parse("x\nNaN\n", Path::new("n.csv")).unwrap();
+        assert!(nan
+            .f64_column("x")
+            .unwrap_err()
+            .to_string()
+            .contains("n.csv:2"));
+        let ragged = CsvTable::parse("x,y\n1\n", Path::new("r.csv")).unwrap_err();
+        assert!(ragged.to_string().contains("r.csv:2"));
+    }
+}

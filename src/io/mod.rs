@@ -1,0 +1,26 @@
+//! File formats shared by all stages: CSV tables with comments, staged
+//! (atomic) output folders, JSON/TOML helpers. Stages never touch files; the
+//! pipeline uses these.
+
+mod csv;
+mod outdir;
+
+pub use csv::{read_csv, CsvTable};
+pub use outdir::OutDir;
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Read a whole file to a string, naming the file on failure.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+}
+
+/// Read and parse a TOML file into `T`, naming the file on failure.
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = read_text(path)?;
+    toml::from_str(&text).map_err(|e| Error::Config {
+        file: path.to_path_buf(),
+        reason: e.to_string(),
+    })
+}

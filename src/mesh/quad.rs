@@ -1,0 +1,109 @@
+//! Plane quadrilateral meshes.
+
+use std::collections::BTreeMap;
+
+/// A 2D mesh of 4-node quadrilaterals in mm (world frame: x along the block,
+/// y up, top surface at y = 0). Element nodes are counter-clockwise.
+///
+/// Node sets used by the solver (names are fixed):
+/// `top` (glued to the mount), `bottom` (contact surface), `leading`,
+/// `trailing` (the two sides), `free` (all boundary nodes not in `top`).
+/// Leading is the side at min x (the counter surface moves in -x, so the
+/// block's leading edge relative to the sand paper is at min x).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuadMesh {
+    /// Node coordinates (x_mm, y_mm).
+    pub nodes: Vec<[f64; 2]>,
+    /// Element connectivity, counter-clockwise, 0-based node ids.
+    pub elements: Vec<[usize; 4]>,
+    /// Named node sets (sorted, 0-based node ids).
+    pub node_sets: BTreeMap<String, Vec<usize>>,
+}
+
+impl QuadMesh {
+    /// A structured `nx` x `ny` mesh of the rectangle `[0, l] x [-h, 0]`
+    /// (the unworn block of Fig. 12a is `rectangle(30.0, 11.245, 25, 9)`).
+    pub fn rectangle(l: f64, h: f64, nx: usize, ny: usize) -> Self {
+        assert!(nx >= 1 && ny >= 1 && l > 0.0 && h > 0.0);
+        let id = |i: usize, j: usize| j * (nx + 1) + i;
+        let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
+        for j in 0..=ny {
+            for i in 0..=nx {
+                nodes.push([l * i as f64 / nx as f64, -h + h * j as f64 / ny as f64]);
+            }
+        }
+        let mut elements = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                elements.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let mut sets = BTreeMap::new();
+        sets.insert(
+            "top".to_string(),
+            (0..=nx).map(|i| id(i, ny)).collect::<Vec<_>>(),
+        );
+        sets.insert("bottom".to_string(), (0..=nx).map(|i| id(i, 0)).collect());
+        sets.insert("leading".to_string(), (0..=ny).map(|j| id(0, j)).collect());
+        sets.insert(
+            "trailing".to_string(),
+            (0..=ny).map(|j| id(nx, j)).collect(),
+        );
+        let mut free: Vec<usize> = Vec::new();
+        for i in 0..=nx {
+            free.push(id(i, 0));
+        }
+        for j in 1..ny {
+            free.push(id(0, j));
+            free.push(id(nx, j));
+        }
+        free.sort_unstable();
+        sets.insert("free".to_string(), free);
+        for v in sets.values_mut() {
+            v.sort_unstable();
+        }
+        QuadMesh {
+            nodes,
+            elements,
+            node_sets: sets,
+        }
+    }
+
+    /// Area of element `e` (positive when counter-clockwise).
+    pub fn element_area(&self, e: usize) -> f64 {
+        let c = self.elements[e].map(|n| self.nodes[n]);
+        0.5 * ((c[0][0] - c[2][0]) * (c[1][1] - c[3][1])
+            - (c[1][0] - c[3][0]) * (c[0][1] - c[2][1]))
+    }
+
+    /// Total mesh area.
+    pub fn area(&self) -> f64 {
+        (0..self.elements.len()).map(|e| self.element_area(e)).sum()
+    }
+
+    /// A node set by name.
+    pub fn node_set(&self, name: &str) -> Option<&[usize]> {
+        self.node_sets.get(name).map(|v| v.as_slice())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangle_counts_area_sets() {
+        let m = QuadMesh::rectangle(30.0, 11.245, 25, 9);
+        assert_eq!(m.elements.len(), 225);
+        assert_eq!(m.nodes.len(), 26 * 10);
+        assert!((m.area() - 30.0 * 11.245).abs() < 1e-9);
+        assert!((0..225).all(|e| m.element_area(e) > 0.0));
+        assert_eq!(m.node_set("bottom").unwrap().len(), 26);
+        assert!(m
+            .node_set("top")
+            .unwrap()
+            .iter()
+            .all(|&n| m.nodes[n][1] == 0.0));
+        assert_eq!(m.node_set("free").unwrap().len(), 26 + 2 * 8);
+    }
+}

@@ -1,0 +1,1 @@
+//! Synthetic photos and lab data with known ground truth.
