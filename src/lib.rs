@@ -13,6 +13,7 @@
 pub mod error;
 pub mod io;
 
+pub mod compare;
 pub mod fe;
 pub mod geometry;
 pub mod identify;

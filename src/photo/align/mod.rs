@@ -1,0 +1,416 @@
+//! Photo-pair alignment (Hartung et al. 2021, Section 2.5.1 and Fig. 10).
+//!
+//! The photo after the wear test is taken after the block was dismounted and
+//! remounted, so the camera view shifts, rotates and rescales slightly. The
+//! pair is aligned on the scene around the block (board, ruler, marks and
+//! mount); the block itself is excluded because its shape is what changed.
+//!
+//! Native pipeline ([`Backend::Native`]):
+//! 1. grey images, box-downsampled to a working size (`work_max_dim`);
+//! 2. ORB keypoints and steered BRIEF descriptors on a pyramid of the
+//!    working image ([`orb`]), outside the excluded regions;
+//! 3. brute-force Hamming matching both ways with cross-check and ratio test;
+//! 4. RANSAC for a similarity (or affine) transform with a least-squares
+//!    refit on the inliers ([`ransac`]);
+//! 5. sub-pixel Lucas-Kanade refinement of the inliers on the half- and
+//!    full-resolution images and a robust refit ([`refine`]): keypoints on
+//!    pyramid levels alone are good to a fraction of a working pixel, the
+//!    wear measurement needs a small fraction of a full-resolution pixel;
+//! 6. the after photo is warped into the before frame ([`warp`]).
+//!
+//! [`Backend::OpenCv`] (cargo feature `opencv`) runs OpenCV's ORB,
+//! brute-force matcher with cross-check and `estimateAffinePartial2D` with
+//! RANSAC on the full-resolution photos, as a reference.
+//!
+//! The result maps before-photo pixels `(column, row)` to after-photo pixels.
+
+pub mod orb;
+pub mod ransac;
+pub mod refine;
+pub mod transform;
+pub mod warp;
+
+#[cfg(feature = "opencv")]
+pub mod opencv;
+
+pub use orb::{Descriptor, Keypoint, MatchParams, OrbParams};
+pub use ransac::{Model, RansacParams};
+pub use refine::RefineParams;
+pub use transform::Affine2;
+pub use warp::{to_gray, transform_points, warp_rgb};
+
+use image::{GrayImage, Rgb, RgbImage};
+
+/// Which implementation aligns the pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    /// ORB + RANSAC + sub-pixel refinement written in this crate.
+    Native,
+    /// OpenCV's ORB, BFMatcher and `estimateAffinePartial2D` (feature `opencv`).
+    OpenCv,
+}
+
+impl Backend {
+    /// Backends available in this build.
+    pub fn available() -> Vec<Backend> {
+        if cfg!(feature = "opencv") {
+            vec![Backend::Native, Backend::OpenCv]
+        } else {
+            vec![Backend::Native]
+        }
+    }
+
+    /// Short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Native => "native",
+            Backend::OpenCv => "opencv",
+        }
+    }
+}
+
+/// Alignment settings; the defaults follow ORB's paper (scale factor 1.2,
+/// FAST threshold 20, 31 px patches) and common RANSAC practice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlignParams {
+    /// Implementation.
+    pub backend: Backend,
+    /// Longest side (px) of the working image the keypoints are detected on;
+    /// larger photos are box-downsampled by an integer factor.
+    pub work_max_dim: u32,
+    /// ORB detector.
+    pub orb: OrbParams,
+    /// Descriptor matching.
+    pub matching: MatchParams,
+    /// RANSAC; `threshold` and `min_sample_separation` are in working-image px.
+    pub ransac: RansacParams,
+    /// Sub-pixel refinement (native backend).
+    pub refine: RefineParams,
+    /// Fewer RANSAC inliers than this is an error (different scenes, too few
+    /// matches).
+    pub min_inliers: usize,
+    /// Excluded rectangles are grown on every side by this fraction of their
+    /// larger side (margin for stuck particles, shadow and contour error).
+    pub exclude_grow: f64,
+}
+
+impl Default for AlignParams {
+    fn default() -> Self {
+        AlignParams {
+            backend: Backend::Native,
+            work_max_dim: 1200,
+            orb: OrbParams::default(),
+            matching: MatchParams::default(),
+            ransac: RansacParams::default(),
+            refine: RefineParams::default(),
+            min_inliers: 15,
+            exclude_grow: 0.08,
+        }
+    }
+}
+
+/// Regions (full-resolution pixel rectangles `[col0, row0, col1, row1]`)
+/// whose keypoints are not used, per photo: the block, whose shape changed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Exclusion {
+    pub before: Vec<[f64; 4]>,
+    pub after: Vec<[f64; 4]>,
+}
+
+impl Exclusion {
+    fn grown(rects: &[[f64; 4]], grow: f64) -> Vec<[f64; 4]> {
+        rects
+            .iter()
+            .map(|r| {
+                let g = grow * (r[2] - r[0]).abs().max((r[3] - r[1]).abs());
+                [r[0].min(r[2]) - g, r[1].min(r[3]) - g, r[0].max(r[2]) + g, r[1].max(r[3]) + g]
+            })
+            .collect()
+    }
+
+    /// Whether a point lies in any of the rectangles.
+    fn hits(rects: &[[f64; 4]], p: [f64; 2]) -> bool {
+        rects
+            .iter()
+            .any(|r| p[0] >= r[0] && p[0] <= r[2] && p[1] >= r[1] && p[1] <= r[3])
+    }
+}
+
+/// Keypoints, putative matches and RANSAC inliers, for the Fig. 10 image.
+#[derive(Debug, Clone, Default)]
+pub struct MatchDebug {
+    /// Keypoints of the before photo (full-resolution px).
+    pub before_kp: Vec<[f64; 2]>,
+    /// Keypoints of the after photo (full-resolution px).
+    pub after_kp: Vec<[f64; 2]>,
+    /// Putative matches `[i_before, i_after]`.
+    pub matches: Vec<[usize; 2]>,
+    /// RANSAC inlier flag per match.
+    pub inlier: Vec<bool>,
+}
+
+/// An aligned photo pair.
+#[derive(Debug, Clone)]
+pub struct Alignment {
+    /// Before-photo pixel `(column, row)` -> after-photo pixel.
+    pub before_to_after: Affine2,
+    /// Backend that produced it.
+    pub backend: Backend,
+    /// Keypoints found `[before, after]`.
+    pub keypoints: [usize; 2],
+    /// Putative matches after cross-check and ratio test.
+    pub matches: usize,
+    /// RANSAC inliers.
+    pub inliers: usize,
+    /// Correspondences kept after the sub-pixel refinement (0 if not refined).
+    pub refined: usize,
+    /// RMS residual (full-resolution px) of the correspondences of the final fit.
+    pub residual_px: f64,
+    /// Keypoints and matches for the debug image.
+    pub debug: MatchDebug,
+}
+
+impl Alignment {
+    /// After-photo pixel -> before-photo pixel.
+    pub fn after_to_before(&self) -> Affine2 {
+        self.before_to_after
+            .inverse()
+            .expect("alignment transforms are checked to be invertible")
+    }
+}
+
+/// Alignment failures; all carry the counts that failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AlignError {
+    #[error("too few keypoints (before {before}, after {after}): the photos are featureless or the excluded block covers them")]
+    TooFewKeypoints { before: usize, after: usize },
+    #[error("only {matches} descriptor matches, {inliers} RANSAC inliers (need {min}): the photos likely show different scenes, or are too blurred or dark to match")]
+    TooFewInliers { matches: usize, inliers: usize, min: usize },
+    #[error("degenerate transform from {inliers} inliers ({reason}): the photos likely show different scenes or the matched points are clustered")]
+    Degenerate { inliers: usize, reason: String },
+    #[error("photo of {width}x{height} px is too small to align")]
+    TooSmall { width: u32, height: u32 },
+    #[error("backend '{0}' is not available in this build (enable the cargo feature 'opencv')")]
+    Unavailable(&'static str),
+    #[error("OpenCV: {0}")]
+    OpenCv(String),
+}
+
+impl From<AlignError> for crate::Error {
+    fn from(e: AlignError) -> Self {
+        crate::Error::stage("align", e)
+    }
+}
+
+/// Working-image downsampling factor for a photo.
+pub fn work_factor(w: u32, h: u32, work_max_dim: u32) -> u32 {
+    w.max(h).div_ceil(work_max_dim.max(64)).max(1)
+}
+
+/// Align two grey photos of the same scene: find the before -> after pixel
+/// transform (Section 2.5.1). `exclude` lists the block regions.
+pub fn align(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params: &AlignParams) -> Result<Alignment, AlignError> {
+    for img in [before, after] {
+        let (w, h) = img.dimensions();
+        if w < 64 || h < 64 {
+            return Err(AlignError::TooSmall { width: w, height: h });
+        }
+    }
+    match params.backend {
+        Backend::Native => align_native(before, after, exclude, params),
+        #[cfg(feature = "opencv")]
+        Backend::OpenCv => opencv::align_opencv(before, after, exclude, params),
+        #[cfg(not(feature = "opencv"))]
+        Backend::OpenCv => Err(AlignError::Unavailable("opencv")),
+    }
+}
+
+/// Check the estimated transform and the spread of its support.
+pub(crate) fn check_transform(t: &Affine2, inlier_pts: &[[f64; 2]], size: (u32, u32), params: &AlignParams) -> Result<(), AlignError> {
+    let n = inlier_pts.len();
+    let s = t.scale();
+    let [lo, hi] = params.ransac.scale_range;
+    if !(t.det() > 0.0) || !s.is_finite() || s < lo || s > hi {
+        return Err(AlignError::Degenerate {
+            inliers: n,
+            reason: format!("scale {s:.3} outside [{lo}, {hi}] or a reflection"),
+        });
+    }
+    if params.ransac.model == Model::Affine {
+        let [[a, b, _], [c, d, _]] = t.m;
+        let s1 = (a * a + c * c).sqrt();
+        let s2 = (b * b + d * d).sqrt();
+        if s1 / s2 > 1.5 || s2 / s1 > 1.5 {
+            return Err(AlignError::Degenerate {
+                inliers: n,
+                reason: format!("anisotropic scales {s1:.3} and {s2:.3}"),
+            });
+        }
+    }
+    // Spread of the support: standard deviation of the inlier positions.
+    let m = inlier_pts.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
+    let m = [m[0] / n as f64, m[1] / n as f64];
+    let var = inlier_pts
+        .iter()
+        .map(|p| (p[0] - m[0]).powi(2) + (p[1] - m[1]).powi(2))
+        .sum::<f64>()
+        / n as f64;
+    let diag = ((size.0 as f64).powi(2) + (size.1 as f64).powi(2)).sqrt();
+    if var.sqrt() < 0.03 * diag {
+        return Err(AlignError::Degenerate {
+            inliers: n,
+            reason: format!(
+                "inliers clustered within {:.0} px of a {:.0} px diagonal",
+                var.sqrt(),
+                diag
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn align_native(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params: &AlignParams) -> Result<Alignment, AlignError> {
+    let ex_b = Exclusion::grown(&exclude.before, params.exclude_grow);
+    let ex_a = Exclusion::grown(&exclude.after, params.exclude_grow);
+    let fb = work_factor(before.width(), before.height(), params.work_max_dim);
+    let fa = work_factor(after.width(), after.height(), params.work_max_dim);
+    let wb = warp::downsample_box(before, fb);
+    let wa = warp::downsample_box(after, fa);
+    let (fbf, faf) = (fb as f64, fa as f64);
+    let (kb, db) = orb::detect(&wb, &params.orb, &|p| !Exclusion::hits(&ex_b, transform::from_level(p, fbf)));
+    let (ka, da) = orb::detect(&wa, &params.orb, &|p| !Exclusion::hits(&ex_a, transform::from_level(p, faf)));
+    if kb.len() < params.min_inliers || ka.len() < params.min_inliers {
+        return Err(AlignError::TooFewKeypoints {
+            before: kb.len(),
+            after: ka.len(),
+        });
+    }
+    let pb: Vec<[f64; 2]> = kb.iter().map(|k| transform::from_level(k.pos, fbf)).collect();
+    let pa: Vec<[f64; 2]> = ka.iter().map(|k| transform::from_level(k.pos, faf)).collect();
+    let matches = orb::match_descriptors(&db, &da, &params.matching);
+    let src: Vec<[f64; 2]> = matches.iter().map(|m| pb[m.a]).collect();
+    let dst: Vec<[f64; 2]> = matches.iter().map(|m| pa[m.b]).collect();
+    let mut debug = MatchDebug {
+        before_kp: pb.clone(),
+        after_kp: pa.clone(),
+        matches: matches.iter().map(|m| [m.a, m.b]).collect(),
+        inlier: vec![false; matches.len()],
+    };
+    let too_few = |inliers: usize| AlignError::TooFewInliers {
+        matches: matches.len(),
+        inliers,
+        min: params.min_inliers,
+    };
+    if matches.len() < params.min_inliers {
+        return Err(too_few(0));
+    }
+    let f = fbf.max(faf);
+    let rp = RansacParams {
+        threshold: params.ransac.threshold * f,
+        min_sample_separation: params.ransac.min_sample_separation * f,
+        ..params.ransac.clone()
+    };
+    let fit = ransac::ransac(&src, &dst, &rp).ok_or_else(|| too_few(0))?;
+    if fit.n_inliers < params.min_inliers {
+        return Err(too_few(fit.n_inliers));
+    }
+    debug.inlier = fit.inliers.clone();
+    let inl_pts: Vec<[f64; 2]> = src
+        .iter()
+        .zip(&fit.inliers)
+        .filter(|(_, &f)| f)
+        .map(|(p, _)| *p)
+        .collect();
+    check_transform(&fit.transform, &inl_pts, before.dimensions(), params)?;
+    let mut transform = fit.transform;
+    let mut residual = fit.rms;
+    let mut refined = 0;
+    if params.refine.enabled {
+        if let Some(r) = refine::refine(before, after, &fit.transform, &inl_pts, params.ransac.model, &params.refine) {
+            let pts: Vec<[f64; 2]> = r.pairs.iter().map(|p| p.0).collect();
+            if check_transform(&r.transform, &pts, before.dimensions(), params).is_ok() {
+                transform = r.transform;
+                residual = r.rms;
+                refined = r.used;
+            }
+        }
+    }
+    Ok(Alignment {
+        before_to_after: transform,
+        backend: Backend::Native,
+        keypoints: [kb.len(), ka.len()],
+        matches: matches.len(),
+        inliers: fit.n_inliers,
+        refined,
+        residual_px: residual,
+        debug,
+    })
+}
+
+/// RMS distance (px) between two before -> after transforms over a set of
+/// before-photo points (e.g. the block region): the alignment error measure
+/// of the benchmark.
+pub fn rms_difference(a: &Affine2, b: &Affine2, pts: &[[f64; 2]]) -> f64 {
+    if pts.is_empty() {
+        return f64::NAN;
+    }
+    let ss: f64 = pts
+        .iter()
+        .map(|p| {
+            let (u, v) = (a.apply(*p), b.apply(*p));
+            (u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2)
+        })
+        .sum();
+    (ss / pts.len() as f64).sqrt()
+}
+
+/// Debug image like Fig. 10: before and after side by side (grey,
+/// downsampled so the pair is at most `max_width` px wide), all keypoints as
+/// grey circles, matched keypoints as blue circles and the RANSAC inlier
+/// matches as orange lines.
+pub fn match_image(before: &GrayImage, after: &GrayImage, al: &Alignment, max_width: u32) -> RgbImage {
+    use imageproc::drawing::{draw_hollow_circle_mut, draw_line_segment_mut};
+    let total = before.width() + after.width();
+    let f = total.div_ceil(max_width.max(64)).max(1);
+    let (b, a) = (warp::downsample_box(before, f), warp::downsample_box(after, f));
+    let h = b.height().max(a.height());
+    let mut img = RgbImage::new(b.width() + a.width(), h);
+    for (x, y, p) in b.enumerate_pixels() {
+        img.put_pixel(x, y, Rgb([p[0], p[0], p[0]]));
+    }
+    let off = b.width() as f32;
+    for (x, y, p) in a.enumerate_pixels() {
+        img.put_pixel(x + b.width(), y, Rgb([p[0], p[0], p[0]]));
+    }
+    let ff = f as f64;
+    let to = |p: [f64; 2], dx: f32| {
+        let q = transform::to_level(p, ff);
+        (q[0] as f32 + dx, q[1] as f32)
+    };
+    let grey = Rgb([150, 150, 150]);
+    let blue = Rgb([40, 110, 255]);
+    let orange = Rgb([255, 140, 0]);
+    for p in &al.debug.before_kp {
+        let (x, y) = to(*p, 0.0);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 3, grey);
+    }
+    for p in &al.debug.after_kp {
+        let (x, y) = to(*p, off);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 3, grey);
+    }
+    for [i, j] in &al.debug.matches {
+        let (x, y) = to(al.debug.before_kp[*i], 0.0);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 4, blue);
+        let (x, y) = to(al.debug.after_kp[*j], off);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 4, blue);
+    }
+    for ([i, j], &inl) in al.debug.matches.iter().zip(&al.debug.inlier) {
+        if inl {
+            let s = to(al.debug.before_kp[*i], 0.0);
+            let e = to(al.debug.after_kp[*j], off);
+            draw_line_segment_mut(&mut img, s, e, orange);
+        }
+    }
+    img
+}

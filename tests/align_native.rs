@@ -1,0 +1,251 @@
+//! Native alignment stage: ORB rotation invariance, RANSAC with outliers,
+//! sub-pixel accuracy on a procedural photo pair, different-scene errors.
+//!
+//! Procedural photo pairs: a textured "board" with
+//! marks, seen by a camera that moves (shift, rotation, scale) between the
+//! two photos; the true before -> after transform is known exactly.
+
+
+
+use image::{GrayImage, Luma};
+use treadwear::photo::align::warp::sample_bilinear;
+use treadwear::photo::align::Affine2;
+
+/// Deterministic generator (SplitMix64).
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn normal(&mut self) -> f64 {
+        let u = self.unit().max(1e-12);
+        let v = self.unit();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// A scene texture: smoothed noise plus dark rectangles and lines ("print
+/// and ruler marks"), `w` x `h` px.
+pub fn scene(w: u32, h: u32, seed: u64) -> GrayImage {
+    let mut rng = Rng(seed);
+    let noise = GrayImage::from_fn(w, h, |_, _| Luma([(rng.next() >> 56) as u8]));
+    let mut img = imageproc::filter::gaussian_blur_f32(&noise, 1.5);
+    // Stretch the blurred noise to 60..200 grey levels.
+    let (mut lo, mut hi) = (255u8, 0u8);
+    for p in img.pixels() {
+        lo = lo.min(p[0]);
+        hi = hi.max(p[0]);
+    }
+    for p in img.pixels_mut() {
+        let t = (p[0] - lo) as f64 / (hi - lo).max(1) as f64;
+        p[0] = (60.0 + 140.0 * t) as u8;
+    }
+    for _ in 0..(w * h / 20000) {
+        let x0 = (rng.unit() * w as f64) as u32;
+        let y0 = (rng.unit() * h as f64) as u32;
+        let rw = 3 + (rng.unit() * 40.0) as u32;
+        let rh = 3 + (rng.unit() * 12.0) as u32;
+        let v = if rng.unit() < 0.5 { 20 } else { 235 };
+        for y in y0..(y0 + rh).min(h) {
+            for x in x0..(x0 + rw).min(w) {
+                img.put_pixel(x, y, Luma([v]));
+            }
+        }
+    }
+    img
+}
+
+/// Photo of `scene` with `w` x `h` px: photo pixel `p` sees scene point
+/// `cam(p)`; each pixel averages 2 x 2 bilinear samples (sensor area), plus
+/// Gaussian noise of `sigma` grey levels.
+pub fn photo(scene: &GrayImage, cam: &Affine2, w: u32, h: u32, sigma: f64, seed: u64) -> GrayImage {
+    let mut rng = Rng(seed);
+    GrayImage::from_fn(w, h, |x, y| {
+        let mut s = 0.0;
+        for (dx, dy) in [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)] {
+            let q = cam.apply([x as f64 + dx, y as f64 + dy]);
+            s += sample_bilinear(scene, q[0], q[1]).unwrap_or(0.0) as f64;
+        }
+        let v = s / 4.0 + sigma * rng.normal();
+        Luma([v.round().clamp(0.0, 255.0) as u8])
+    })
+}
+
+/// Fill a rectangle `[c0, r0, c1, r1]` of a photo with a dark value ("the block").
+pub fn paint_block(img: &mut GrayImage, r: [u32; 4], v: u8) {
+    for y in r[1]..r[3] {
+        for x in r[0]..r[2] {
+            img.put_pixel(x, y, Luma([v]));
+        }
+    }
+}
+
+use treadwear::photo::align::orb::{detect, match_descriptors, MatchParams, OrbParams};
+use treadwear::photo::align::ransac::{ransac, Model, RansacParams};
+use treadwear::photo::align::{align, rms_difference, AlignError, AlignParams, Exclusion};
+
+/// Fraction of keypoints of the first image whose match in the second lies
+/// within 3 px of the true position.
+fn match_rate(theta_deg: f64) -> (f64, usize) {
+    let sc = scene(900, 900, 7);
+    let c = 450.0;
+    let (w, h) = (560u32, 560u32);
+    let half = (w as f64 - 1.0) / 2.0;
+    // Photo pixel p -> scene point: rotate about the photo centre, centre on the scene centre.
+    let cam = |deg: f64| {
+        let r = Affine2::similarity(1.0, deg.to_radians(), 0.0, 0.0);
+        let q = r.apply([half, half]);
+        Affine2 {
+            m: [
+                [r.m[0][0], r.m[0][1], c - q[0]],
+                [r.m[1][0], r.m[1][1], c - q[1]],
+            ],
+        }
+    };
+    let ca = cam(0.0);
+    let cb = cam(theta_deg);
+    let a = photo(&sc, &ca, w, h, 1.0, 1);
+    let b = photo(&sc, &cb, w, h, 1.0, 2);
+    let truth = cb.inverse().unwrap().compose(&ca); // a pixel -> b pixel
+    let p = OrbParams {
+        n_features: 800,
+        ..OrbParams::default()
+    };
+    let (ka, da) = detect(&a, &p, &|_| true);
+    let (kb, db) = detect(&b, &p, &|_| true);
+    let m = match_descriptors(&da, &db, &MatchParams::default());
+    let good = m
+        .iter()
+        .filter(|mm| {
+            let t = truth.apply(ka[mm.a].pos);
+            let q = kb[mm.b].pos;
+            (t[0] - q[0]).hypot(t[1] - q[1]) < 3.0 * ka[mm.a].level_scale.max(kb[mm.b].level_scale)
+        })
+        .count();
+    (good as f64 / ka.len().min(kb.len()) as f64, m.len())
+}
+
+/// Steered BRIEF is rotation invariant: the share of keypoints with a
+/// correct match stays high at 30 and 90 degrees. (Unsteered BRIEF drops to
+/// near zero beyond ~15 degrees: Rublee et al. 2011, Fig. 7.)
+#[test]
+fn descriptors_are_rotation_invariant() {
+    let rates: Vec<(f64, f64, usize)> = [0.0, 30.0, 90.0]
+        .iter()
+        .map(|&d| {
+            let (r, n) = match_rate(d);
+            (d, r, n)
+        })
+        .collect();
+    for (d, r, n) in &rates {
+        println!("rotation {d:5.1} deg: correct-match rate {r:.3} ({n} matches)");
+    }
+    assert!(rates[0].1 > 0.5, "0 deg: {:?}", rates[0]);
+    assert!(rates[1].1 > 0.25, "30 deg: {:?}", rates[1]);
+    assert!(rates[2].1 > 0.35, "90 deg: {:?}", rates[2]);
+}
+
+/// RANSAC recovers a known similarity from 100 noisy inliers and 100
+/// uniformly random outliers (50 %), and flags the inliers.
+#[test]
+fn ransac_recovers_transform_with_half_outliers() {
+    let truth = Affine2::similarity(1.015, 0.04, 25.0, -13.0);
+    let mut rng = Rng(11);
+    let mut src = Vec::new();
+    let mut dst = Vec::new();
+    for k in 0..200 {
+        let p = [rng.unit() * 3000.0, rng.unit() * 2000.0];
+        if k % 2 == 0 {
+            let q = truth.apply(p);
+            src.push(p);
+            dst.push([q[0] + 0.3 * rng.normal(), q[1] + 0.3 * rng.normal()]);
+        } else {
+            src.push(p);
+            dst.push([rng.unit() * 3000.0, rng.unit() * 2000.0]);
+        }
+    }
+    for model in [Model::Similarity, Model::Affine] {
+        let params = RansacParams {
+            model,
+            threshold: 1.5,
+            ..RansacParams::default()
+        };
+        let fit = ransac(&src, &dst, &params).expect("a fit");
+        let true_in = fit.inliers.iter().step_by(2).filter(|&&f| f).count();
+        let false_in = fit.inliers.iter().skip(1).step_by(2).filter(|&&f| f).count();
+        let grid: Vec<[f64; 2]> = (0..=10)
+            .flat_map(|i| (0..=10).map(move |j| [300.0 * i as f64, 200.0 * j as f64]))
+            .collect();
+        let err = rms_difference(&fit.transform, &truth, &grid);
+        println!("{model:?}: {true_in} true, {false_in} false inliers, RMS error {err:.4} px");
+        assert!(true_in >= 98, "{model:?}: {true_in}");
+        assert!(false_in <= 2, "{model:?}: {false_in}");
+        // Least squares with p parameters on N = 100 points with noise sigma =
+        // 0.3 px per coordinate: the expected RMS prediction error over the
+        // data region is sigma sqrt(p / N) (trace of the hat matrix); allow 3x.
+        let p = if model == Model::Similarity { 4.0 } else { 6.0 };
+        let expected = 0.3 * (p / 100.0f64).sqrt();
+        assert!(err < 3.0 * expected, "{model:?}: {err} vs expected {expected}");
+    }
+}
+
+/// A 1600 x 1200 pair with a moved camera (scale 1.02, 1.5 degrees,
+/// shift (14.3, -8.6) px), noise and a "block" whose bottom changed: the
+/// block is excluded and the transform over the block region is recovered
+/// to well below 0.1 px RMS.
+#[test]
+fn pair_alignment_is_sub_pixel() {
+    let sc = scene(2000, 1600, 3);
+    let (w, h) = (1600u32, 1200u32);
+    let cam_b = Affine2::similarity(1.0, 0.0, 180.0, 160.0);
+    let cam_a = Affine2::similarity(1.02, 1.5f64.to_radians(), 166.0, 175.0);
+    let truth = cam_a.inverse().unwrap().compose(&cam_b);
+    let mut before = photo(&sc, &cam_b, w, h, 2.0, 5);
+    let mut after = photo(&sc, &cam_a, w, h, 2.0, 6);
+    let block_b = [600u32, 300, 1000, 620];
+    paint_block(&mut before, block_b, 25);
+    // The worn block in the after photo: the same block, 20 px less tall.
+    let corners: Vec<[f64; 2]> = [[600.0, 300.0], [1000.0, 300.0], [1000.0, 600.0], [600.0, 600.0]]
+        .iter()
+        .map(|p| truth.apply(*p))
+        .collect();
+    let bx = corners.iter().fold([f64::MAX, f64::MAX, 0.0f64, 0.0f64], |b, p| {
+        [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])]
+    });
+    paint_block(&mut after, [bx[0] as u32, bx[1] as u32, bx[2] as u32, bx[3] as u32], 25);
+    let ex = Exclusion {
+        before: vec![[600.0, 300.0, 1000.0, 620.0]],
+        after: vec![bx],
+    };
+    let al = align(&before, &after, &ex, &AlignParams::default()).expect("aligned");
+    let region: Vec<[f64; 2]> = (0..=20)
+        .flat_map(|i| (0..=16).map(move |j| [600.0 + 20.0 * i as f64, 300.0 + 20.0 * j as f64]))
+        .collect();
+    let err = rms_difference(&al.before_to_after, &truth, &region);
+    println!(
+        "keypoints {:?}, matches {}, inliers {}, refined {}, residual {:.3} px, block-region error {:.4} px",
+        al.keypoints, al.matches, al.inliers, al.refined, al.residual_px, err
+    );
+    assert!(al.refined > 50);
+    assert!(err < 0.05, "block-region RMS error {err} px");
+    assert!((al.before_to_after.scale() - 1.0 / 1.02).abs() < 1e-4);
+}
+
+/// Photos of two different scenes: a clear error naming the inlier count.
+#[test]
+fn different_scenes_are_refused() {
+    let a = photo(&scene(900, 700, 21), &Affine2::identity(), 800, 600, 1.0, 1);
+    let b = photo(&scene(900, 700, 22), &Affine2::identity(), 800, 600, 1.0, 2);
+    let e = align(&a, &b, &Exclusion::default(), &AlignParams::default()).unwrap_err();
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(matches!(e, AlignError::TooFewInliers { .. } | AlignError::Degenerate { .. }), "{msg}");
+    assert!(msg.contains("inliers") && msg.contains("different scenes"), "{msg}");
+}
