@@ -197,11 +197,9 @@ fn ransac_recovers_transform_with_half_outliers() {
 }
 
 /// A 1600 x 1200 pair with a moved camera (scale 1.02, 1.5 degrees,
-/// shift (14.3, -8.6) px), noise and a "block" whose bottom changed: the
-/// block is excluded and the transform over the block region is recovered
-/// to well below 0.1 px RMS.
-#[test]
-fn pair_alignment_is_sub_pixel() {
+/// shift), noise and a "block" whose bottom changed. Returns the photos, the
+/// block exclusion, the true before -> after transform and block-region points.
+fn moved_camera_pair() -> (GrayImage, GrayImage, Exclusion, Affine2, Vec<[f64; 2]>) {
     let sc = scene(2000, 1600, 3);
     let (w, h) = (1600u32, 1200u32);
     let cam_b = Affine2::similarity(1.0, 0.0, 180.0, 160.0);
@@ -209,8 +207,7 @@ fn pair_alignment_is_sub_pixel() {
     let truth = cam_a.inverse().unwrap().compose(&cam_b);
     let mut before = photo(&sc, &cam_b, w, h, 2.0, 5);
     let mut after = photo(&sc, &cam_a, w, h, 2.0, 6);
-    let block_b = [600u32, 300, 1000, 620];
-    paint_block(&mut before, block_b, 25);
+    paint_block(&mut before, [600, 300, 1000, 620], 25);
     // The worn block in the after photo: the same block, 20 px less tall.
     let corners: Vec<[f64; 2]> = [[600.0, 300.0], [1000.0, 300.0], [1000.0, 600.0], [600.0, 600.0]]
         .iter()
@@ -224,10 +221,18 @@ fn pair_alignment_is_sub_pixel() {
         before: vec![[600.0, 300.0, 1000.0, 620.0]],
         after: vec![bx],
     };
-    let al = align(&before, &after, &ex, &AlignParams::default()).expect("aligned");
     let region: Vec<[f64; 2]> = (0..=20)
         .flat_map(|i| (0..=16).map(move |j| [600.0 + 20.0 * i as f64, 300.0 + 20.0 * j as f64]))
         .collect();
+    (before, after, ex, truth, region)
+}
+
+/// The block is excluded and the transform over the block region is
+/// recovered to well below 0.1 px RMS.
+#[test]
+fn pair_alignment_is_sub_pixel() {
+    let (before, after, ex, truth, region) = moved_camera_pair();
+    let al = align(&before, &after, &ex, &AlignParams::default()).expect("aligned");
     let err = rms_difference(&al.before_to_after, &truth, &region);
     println!(
         "keypoints {:?}, matches {}, inliers {}, refined {}, residual {:.3} px, block-region error {:.4} px",
@@ -236,6 +241,25 @@ fn pair_alignment_is_sub_pixel() {
     assert!(al.refined > 50);
     assert!(err < 0.05, "block-region RMS error {err} px");
     assert!((al.before_to_after.scale() - 1.0 / 1.02).abs() < 1e-4);
+}
+
+/// Both backends align the same pair; the native one is at least as accurate.
+#[cfg(feature = "opencv")]
+#[test]
+fn opencv_backend_agrees_and_native_is_no_worse() {
+    use treadwear::photo::align::Backend;
+    let (before, after, ex, truth, region) = moved_camera_pair();
+    let native = align(&before, &after, &ex, &AlignParams::default()).expect("native");
+    let params = AlignParams {
+        backend: Backend::OpenCv,
+        ..AlignParams::default()
+    };
+    let cv = align(&before, &after, &ex, &params).expect("opencv");
+    let en = rms_difference(&native.before_to_after, &truth, &region);
+    let ec = rms_difference(&cv.before_to_after, &truth, &region);
+    println!("block-region RMS error: native {en:.4} px, opencv {ec:.4} px ({} inliers)", cv.inliers);
+    assert!(ec < 1.0, "opencv error {ec}");
+    assert!(en <= ec, "native {en} vs opencv {ec}");
 }
 
 /// Photos of two different scenes: a clear error naming the inlier count.
