@@ -1,0 +1,141 @@
+//! Solver state (committed per increment, rolled back on a cut-back) and the
+//! per-increment records the wear stage integrates (Eq. 47-49).
+
+use super::contact::NodeContactState;
+use serde::Serialize;
+
+/// Converged state at the end of an increment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Total time (s).
+    pub time_s: f64,
+    /// Nodal displacements (u_x, u_y per node, mm).
+    pub u: Vec<f64>,
+    /// Counter-surface height (mm).
+    pub ys: f64,
+    /// Counter-surface horizontal position (mm; moves in −x).
+    pub xs: f64,
+    /// Material history, `n_gauss * history_len` values per element.
+    pub history: Vec<f64>,
+    /// Contact history per contact candidate node.
+    pub contact: Vec<NodeContactState>,
+}
+
+/// One contact candidate node at the end of an increment.
+///
+/// Forces are per mm of block width (2D). Areas are tributary lengths of the
+/// node's boundary edges that are in contact (both end nodes carrying normal
+/// force; all of its candidate edges if none is), per mm of width.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactNodeRecord {
+    /// Node id (0-based).
+    pub node: usize,
+    /// Current position (mm).
+    pub x_mm: f64,
+    /// Current position (mm).
+    pub y_mm: f64,
+    /// Nodal area in the reference configuration (mm² per mm width = mm).
+    pub area_ref_mm: f64,
+    /// Nodal area in the current configuration.
+    pub area_cur_mm: f64,
+    /// Normal nodal force N (N per mm width), ≥ 0.
+    pub normal_force_n: f64,
+    /// Contact pressure N / A_cur (MPa).
+    pub pressure_mpa: f64,
+    /// Tangential nodal force F_T on the block (x, N per mm width).
+    pub tangential_force_n: f64,
+    /// Tangential traction F_T / A_cur (MPa).
+    pub traction_mpa: f64,
+    /// Slip increment Δg_T = Δ(x − x_s) over this increment (Eq. 48, mm).
+    pub slip_increment_mm: f64,
+    /// Gap to the counter surface (mm, positive open).
+    pub gap_mm: f64,
+    /// Normal force of the mount face (N per mm width, downward on the block).
+    pub mount_force_n: f64,
+}
+
+/// One converged increment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IncrementRecord {
+    /// Step index (0-based into the step list).
+    pub step: usize,
+    /// Time at the end of the increment (s).
+    pub time_s: f64,
+    /// Increment size (s).
+    pub dt_s: f64,
+    /// Counter-surface horizontal position (mm).
+    pub xs_mm: f64,
+    /// Counter-surface height (mm).
+    pub ys_mm: f64,
+    /// Friction coefficient in this increment.
+    pub mu: f64,
+    /// Total normal force F_N = Σ N_i (N per mm).
+    pub normal_force_n: f64,
+    /// Total friction force on the counter surface F_T = −Σ T_i (N per mm;
+    /// positive opposes the surface's motion in −x).
+    pub tangential_force_n: f64,
+    /// Effective friction coefficient F_T / F_N.
+    pub effective_mu: f64,
+    /// Reaction forces at the fixed (top) dofs, sum (x, y), N per mm.
+    pub reaction_n: [f64; 2],
+    /// Total mount-face force (N per mm).
+    pub mount_force_n: f64,
+    /// Newton iterations (over all augmentations).
+    pub newton_iterations: usize,
+    /// Augmented-Lagrangian (Uzawa) solves.
+    pub augmentations: usize,
+    /// Largest penetration after the last augmentation (mm).
+    pub max_penetration_mm: f64,
+    /// All contact candidate nodes.
+    pub nodes: Vec<ContactNodeRecord>,
+}
+
+/// The contact output of a simulation: every converged increment in order.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ContactHistory {
+    /// Step names, indexed by [`IncrementRecord::step`].
+    pub step_names: Vec<String>,
+    /// Increments in time order.
+    pub increments: Vec<IncrementRecord>,
+}
+
+impl ContactHistory {
+    /// Frictional energy per contact node by the trapezoidal rule (Eq. 47):
+    ///   D_i(t_{n+1}) = D_i(t_n) + ½ (|F_T,i(t_n)| + |F_T,i(t_{n+1})|) |Δg_T,i(t_{n+1})|
+    /// summed over the increments of the steps selected by `steps` (None: all).
+    /// Returns (node id, D_i) in N·mm per mm width.
+    pub fn frictional_energy(&self, steps: Option<&[usize]>) -> Vec<(usize, f64)> {
+        let Some(first) = self.increments.first() else {
+            return Vec::new();
+        };
+        let mut d: Vec<(usize, f64)> = first.nodes.iter().map(|n| (n.node, 0.0)).collect();
+        let mut prev: Vec<f64> = vec![0.0; d.len()];
+        for inc in &self.increments {
+            let take = steps.map(|s| s.contains(&inc.step)).unwrap_or(true);
+            for (k, n) in inc.nodes.iter().enumerate() {
+                if take {
+                    d[k].1 += 0.5
+                        * (prev[k].abs() + n.tangential_force_n.abs())
+                        * n.slip_increment_mm.abs();
+                }
+                prev[k] = n.tangential_force_n;
+            }
+        }
+        d
+    }
+}
+
+/// A frame for visualisation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Time (s).
+    pub time_s: f64,
+    /// Step index.
+    pub step: usize,
+    /// Nodal displacements (u_x, u_y per node).
+    pub u: Vec<f64>,
+    /// Nodal contact pressure (MPa; 0 off the contact set).
+    pub pressure: Vec<f64>,
+    /// Counter-surface position (x_s, y_s).
+    pub surface: [f64; 2],
+}

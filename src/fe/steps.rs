@@ -1,0 +1,195 @@
+//! Load steps of the test program (Table 4).
+//!
+//! A [`Step`] prescribes, as functions of the step time τ ∈ [0, duration],
+//! the counter surface's vertical control (position or force), its horizontal
+//! position x_s(τ) = x0 + v0 τ + a τ²/2 and the friction coefficient
+//! μ(τ), linear from `mu.0` to `mu.1`.
+//!
+//! Choices where Table 4 leaves room (stated and tested):
+//! * Step 1 (contact): the counter surface starts touching the lowest bottom
+//!   node and is lifted by u_v = 1 mm in Δt = 10⁻² s (displacement control).
+//!   Starting in touch (rather than 1 mm away) makes Step 2's load control
+//!   well posed from its first increment.
+//! * Step 2 (loading): the vertical force is ramped linearly from the reaction
+//!   at the end of Step 1 to F = p·A (A = top length, per mm of width) in 1 s;
+//!   from then on the surface's height is an unknown with ΣN = F as its
+//!   equation (load control), held in Steps 3-5.
+//! * Steps 1-2 are frictionless (μ = 0, the ramp of Step 3 starts at 0).
+
+/// Vertical control of the counter surface.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Vertical {
+    /// Surface height y_s moves linearly by `lift` mm (relative to the step start).
+    Lift { lift_mm: f64 },
+    /// Vertical force ramps linearly from the step-start reaction to `to` (N per mm).
+    ForceRamp { to_n: f64 },
+    /// Vertical force held at `n` (N per mm).
+    Force { n: f64 },
+}
+
+/// One load step.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Step {
+    /// Name (Table 4).
+    pub name: String,
+    /// Step duration (s).
+    pub duration_s: f64,
+    /// Vertical control.
+    pub vertical: Vertical,
+    /// Counter-surface velocity at the step start (mm/s, x).
+    pub v0_mm_s: f64,
+    /// Counter-surface acceleration (mm/s², x).
+    pub a_mm_s2: f64,
+    /// Friction coefficient at step start and end (linear in between).
+    pub mu: (f64, f64),
+    /// First increment as a fraction of the duration.
+    pub first_increment: f64,
+}
+
+impl Step {
+    /// Horizontal displacement of the counter surface during the step at τ.
+    pub fn x_shift(&self, tau: f64) -> f64 {
+        self.v0_mm_s * tau + 0.5 * self.a_mm_s2 * tau * tau
+    }
+    /// Friction coefficient at τ.
+    pub fn mu_at(&self, tau: f64) -> f64 {
+        let r = if self.duration_s > 0.0 {
+            (tau / self.duration_s).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        self.mu.0 + (self.mu.1 - self.mu.0) * r
+    }
+}
+
+/// The test program of one run: the inputs of Table 4.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TestProgram {
+    /// Nominal pressure p (MPa).
+    pub pressure_mpa: f64,
+    /// Sliding velocity v (mm/s).
+    pub velocity_mm_s: f64,
+    /// Loaded area A: in 2D the top length (mm; forces per mm of width).
+    pub area_mm: f64,
+    /// Lift of Step 1 (mm).
+    pub lift_mm: f64,
+    /// Duration of Step 1 (s).
+    pub contact_dt_s: f64,
+    /// Duration of Step 2 (s).
+    pub loading_dt_s: f64,
+    /// Acceleration a of Step 3 (mm/s²).
+    pub acceleration_mm_s2: f64,
+    /// Friction on the aluminium run-up sheet.
+    pub mu_alu: f64,
+    /// Friction on the sand paper (μ_sp(p, v)).
+    pub mu_sp: f64,
+    /// Aluminium track L_alu including the ramp (mm).
+    pub aluminium_track_mm: f64,
+    /// Abrasive track L_sp (mm).
+    pub abrasive_track_mm: f64,
+}
+
+/// Names of the five steps (Table 4), in order.
+pub const STEP_NAMES: [&str; 5] = [
+    "contact",
+    "loading",
+    "ramping",
+    "sliding-on-aluminum",
+    "sliding-on-sandpaper",
+];
+
+impl TestProgram {
+    /// The five steps of Table 4. The counter surface moves in −x.
+    /// If the ramp distance v²/2a exceeds L_alu, Step 4 is dropped (zero
+    /// length) and the ramp ends at speed v all the same.
+    pub fn steps(&self) -> Vec<Step> {
+        let v = self.velocity_mm_s;
+        let a = self.acceleration_mm_s2;
+        let f = self.pressure_mpa * self.area_mm;
+        let t_ramp = v / a;
+        let l_alu = (self.aluminium_track_mm - v * v / (2.0 * a)).max(0.0);
+        let mut s = vec![
+            Step {
+                name: STEP_NAMES[0].into(),
+                duration_s: self.contact_dt_s,
+                vertical: Vertical::Lift {
+                    lift_mm: self.lift_mm,
+                },
+                v0_mm_s: 0.0,
+                a_mm_s2: 0.0,
+                mu: (0.0, 0.0),
+                first_increment: 0.1,
+            },
+            Step {
+                name: STEP_NAMES[1].into(),
+                duration_s: self.loading_dt_s,
+                vertical: Vertical::ForceRamp { to_n: f },
+                v0_mm_s: 0.0,
+                a_mm_s2: 0.0,
+                mu: (0.0, 0.0),
+                first_increment: 0.1,
+            },
+            Step {
+                name: STEP_NAMES[2].into(),
+                duration_s: t_ramp,
+                vertical: Vertical::Force { n: f },
+                v0_mm_s: 0.0,
+                a_mm_s2: -a,
+                mu: (0.0, self.mu_alu),
+                first_increment: 0.1,
+            },
+        ];
+        if l_alu > 0.0 {
+            s.push(Step {
+                name: STEP_NAMES[3].into(),
+                duration_s: l_alu / v,
+                vertical: Vertical::Force { n: f },
+                v0_mm_s: -v,
+                a_mm_s2: 0.0,
+                mu: (self.mu_alu, self.mu_alu),
+                first_increment: 0.05,
+            });
+        }
+        s.push(Step {
+            name: STEP_NAMES[4].into(),
+            duration_s: self.abrasive_track_mm / v,
+            vertical: Vertical::Force { n: f },
+            v0_mm_s: -v,
+            a_mm_s2: 0.0,
+            mu: (self.mu_sp, self.mu_sp),
+            first_increment: 0.02,
+        });
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table4_durations_and_track_lengths() {
+        let p = TestProgram {
+            pressure_mpa: 1.2,
+            velocity_mm_s: 100.0,
+            area_mm: 30.0,
+            lift_mm: 1.0,
+            contact_dt_s: 1e-2,
+            loading_dt_s: 1.0,
+            acceleration_mm_s2: 49050.0,
+            mu_alu: 0.35,
+            mu_sp: 1.0,
+            aluminium_track_mm: 100.0,
+            abrasive_track_mm: 200.0,
+        };
+        let s = p.steps();
+        assert_eq!(s.len(), 5);
+        // ramp + aluminium = L_alu, sand paper = L_sp
+        let d: Vec<f64> = s.iter().map(|st| -st.x_shift(st.duration_s)).collect();
+        assert!((d[2] + d[3] - 100.0).abs() < 1e-9);
+        assert!((d[4] - 200.0).abs() < 1e-9);
+        assert!((s[2].duration_s - 100.0 / 49050.0).abs() < 1e-15);
+        assert_eq!(s[2].mu_at(s[2].duration_s), 0.35);
+        assert_eq!(s[2].mu_at(0.0), 0.0);
+    }
+}
