@@ -34,3 +34,9 @@ pub trait Material: Send + Sync {
         h_new: &mut [f64],
     ) -> (Matrix3<f64>, Matrix6<f64>);
 }
+
+/// Cauchy stress `σ = F S Fᵀ / J` from a second Piola-Kirchhoff stress `S`.
+#[allow(non_snake_case)]
+pub fn cauchy_stress(F: &Matrix3<f64>, S: &Matrix3<f64>) -> Matrix3<f64> {
+    F * S * F.transpose() / F.determinant()
+}

@@ -6,7 +6,23 @@
 //! engineering shear in the strain-like slots, so that for the tangent
 //! `D = dS/dE = 2 dS/dC` the stress increment is `dS_voigt = D * dE_voigt`
 //! with `dE_voigt = (dE11, dE22, dE33, 2dE12, 2dE23, 2dE13)`.
+//!
+//! * [`Yeoh`]: hyperelastic long-term response (Eq. 16-19), no history.
+//! * [`Viscoelastic`]: Yeoh + generalized Maxwell (Eq. 10-14), with the
+//!   γ normalisation stated on the type.
+//! * [`MaterialFile`]: `material.toml`, validated, builds a `Box<dyn Material>`.
 
+mod error;
+mod file;
 mod law;
+mod maxwell;
+pub mod voigt;
+mod volumetric;
+mod yeoh;
 
-pub use law::Material;
+pub use error::ParamError;
+pub use file::{prony_toml, yeoh_toml, MaterialFile, YeohParams};
+pub use law::{cauchy_stress, Material};
+pub use maxwell::{Prony, Viscoelastic, PAPER_GAMMA, PAPER_TAU};
+pub use volumetric::Volumetric;
+pub use yeoh::{Yeoh, PAPER_C10, PAPER_C20, PAPER_C30, PAPER_NU};
