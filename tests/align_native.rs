@@ -5,8 +5,6 @@
 //! marks, seen by a camera that moves (shift, rotation, scale) between the
 //! two photos; the true before -> after transform is known exactly.
 
-
-
 use image::{GrayImage, Luma};
 use treadwear::photo::align::warp::sample_bilinear;
 use treadwear::photo::align::Affine2;
@@ -14,7 +12,7 @@ use treadwear::photo::align::Affine2;
 /// Deterministic generator (SplitMix64).
 pub struct Rng(pub u64);
 impl Rng {
-    pub fn next(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -22,7 +20,7 @@ impl Rng {
         z ^ (z >> 31)
     }
     pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
     pub fn normal(&mut self) -> f64 {
         let u = self.unit().max(1e-12);
@@ -35,7 +33,7 @@ impl Rng {
 /// and ruler marks"), `w` x `h` px.
 pub fn scene(w: u32, h: u32, seed: u64) -> GrayImage {
     let mut rng = Rng(seed);
-    let noise = GrayImage::from_fn(w, h, |_, _| Luma([(rng.next() >> 56) as u8]));
+    let noise = GrayImage::from_fn(w, h, |_, _| Luma([(rng.next_u64() >> 56) as u8]));
     let mut img = imageproc::filter::gaussian_blur_f32(&noise, 1.5);
     // Stretch the blurred noise to 60..200 grey levels.
     let (mut lo, mut hi) = (255u8, 0u8);
@@ -179,7 +177,13 @@ fn ransac_recovers_transform_with_half_outliers() {
         };
         let fit = ransac(&src, &dst, &params).expect("a fit");
         let true_in = fit.inliers.iter().step_by(2).filter(|&&f| f).count();
-        let false_in = fit.inliers.iter().skip(1).step_by(2).filter(|&&f| f).count();
+        let false_in = fit
+            .inliers
+            .iter()
+            .skip(1)
+            .step_by(2)
+            .filter(|&&f| f)
+            .count();
         let grid: Vec<[f64; 2]> = (0..=10)
             .flat_map(|i| (0..=10).map(move |j| [300.0 * i as f64, 200.0 * j as f64]))
             .collect();
@@ -192,7 +196,10 @@ fn ransac_recovers_transform_with_half_outliers() {
         // data region is sigma sqrt(p / N) (trace of the hat matrix); allow 3x.
         let p = if model == Model::Similarity { 4.0 } else { 6.0 };
         let expected = 0.3 * (p / 100.0f64).sqrt();
-        assert!(err < 3.0 * expected, "{model:?}: {err} vs expected {expected}");
+        assert!(
+            err < 3.0 * expected,
+            "{model:?}: {err} vs expected {expected}"
+        );
     }
 }
 
@@ -209,14 +216,30 @@ fn moved_camera_pair() -> (GrayImage, GrayImage, Exclusion, Affine2, Vec<[f64; 2
     let mut after = photo(&sc, &cam_a, w, h, 2.0, 6);
     paint_block(&mut before, [600, 300, 1000, 620], 25);
     // The worn block in the after photo: the same block, 20 px less tall.
-    let corners: Vec<[f64; 2]> = [[600.0, 300.0], [1000.0, 300.0], [1000.0, 600.0], [600.0, 600.0]]
+    let corners: Vec<[f64; 2]> = [
+        [600.0, 300.0],
+        [1000.0, 300.0],
+        [1000.0, 600.0],
+        [600.0, 600.0],
+    ]
+    .iter()
+    .map(|p| truth.apply(*p))
+    .collect();
+    let bx = corners
         .iter()
-        .map(|p| truth.apply(*p))
-        .collect();
-    let bx = corners.iter().fold([f64::MAX, f64::MAX, 0.0f64, 0.0f64], |b, p| {
-        [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])]
-    });
-    paint_block(&mut after, [bx[0] as u32, bx[1] as u32, bx[2] as u32, bx[3] as u32], 25);
+        .fold([f64::MAX, f64::MAX, 0.0f64, 0.0f64], |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ]
+        });
+    paint_block(
+        &mut after,
+        [bx[0] as u32, bx[1] as u32, bx[2] as u32, bx[3] as u32],
+        25,
+    );
     let ex = Exclusion {
         before: vec![[600.0, 300.0, 1000.0, 620.0]],
         after: vec![bx],
@@ -257,7 +280,10 @@ fn opencv_backend_agrees_and_native_is_no_worse() {
     let cv = align(&before, &after, &ex, &params).expect("opencv");
     let en = rms_difference(&native.before_to_after, &truth, &region);
     let ec = rms_difference(&cv.before_to_after, &truth, &region);
-    println!("block-region RMS error: native {en:.4} px, opencv {ec:.4} px ({} inliers)", cv.inliers);
+    println!(
+        "block-region RMS error: native {en:.4} px, opencv {ec:.4} px ({} inliers)",
+        cv.inliers
+    );
     assert!(ec < 1.0, "opencv error {ec}");
     assert!(en <= ec, "native {en} vs opencv {ec}");
 }
@@ -270,6 +296,15 @@ fn different_scenes_are_refused() {
     let e = align(&a, &b, &Exclusion::default(), &AlignParams::default()).unwrap_err();
     let msg = e.to_string();
     println!("{msg}");
-    assert!(matches!(e, AlignError::TooFewInliers { .. } | AlignError::Degenerate { .. }), "{msg}");
-    assert!(msg.contains("inliers") && msg.contains("different scenes"), "{msg}");
+    assert!(
+        matches!(
+            e,
+            AlignError::TooFewInliers { .. } | AlignError::Degenerate { .. }
+        ),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("inliers") && msg.contains("different scenes"),
+        "{msg}"
+    );
 }

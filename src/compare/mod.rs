@@ -8,4 +8,6 @@
 
 mod photo_wear;
 
-pub use photo_wear::{bottom_curve, clip_below, photo_wear, PhotoWear, PhotoWearError, PhotoWearParams, WearProfile};
+pub use photo_wear::{
+    bottom_curve, clip_below, photo_wear, PhotoWear, PhotoWearError, PhotoWearParams, WearProfile,
+};

@@ -167,13 +167,19 @@ pub fn bottom_curve(points: &[[f64; 2]], xs: &[f64]) -> Vec<f64> {
             }
         }
     }
-    y.into_iter().map(|v| if v.is_finite() { v } else { f64::NAN }).collect()
+    y.into_iter()
+        .map(|v| if v.is_finite() { v } else { f64::NAN })
+        .collect()
 }
 
 /// Wear between the before and the after contour (both in the before
 /// photo's mm frame): signed worn area of the bottom band, mass loss
 /// (Section 3.3.2: area x width x density) and wear profile `h(x)`.
-pub fn photo_wear(before: &Contour, after: &Contour, params: &PhotoWearParams) -> Result<PhotoWear, PhotoWearError> {
+pub fn photo_wear(
+    before: &Contour,
+    after: &Contour,
+    params: &PhotoWearParams,
+) -> Result<PhotoWear, PhotoWearError> {
     for (which, c) in [("before", before), ("after", after)] {
         if c.points.len() < 3 {
             return Err(PhotoWearError::TooFewPoints {
@@ -184,10 +190,26 @@ pub fn photo_wear(before: &Contour, after: &Contour, params: &PhotoWearParams) -
     }
     let checks = [
         ("width_mm", params.width_mm, params.width_mm > 0.0),
-        ("density_g_per_mm3", params.density_g_per_mm3, params.density_g_per_mm3 > 0.0),
-        ("band_fraction", params.band_fraction, params.band_fraction > 0.0 && params.band_fraction <= 1.0),
-        ("profile_step_mm", params.profile_step_mm, params.profile_step_mm > 0.0),
-        ("edge_margin_mm", params.edge_margin_mm, params.edge_margin_mm >= 0.0),
+        (
+            "density_g_per_mm3",
+            params.density_g_per_mm3,
+            params.density_g_per_mm3 > 0.0,
+        ),
+        (
+            "band_fraction",
+            params.band_fraction,
+            params.band_fraction > 0.0 && params.band_fraction <= 1.0,
+        ),
+        (
+            "profile_step_mm",
+            params.profile_step_mm,
+            params.profile_step_mm > 0.0,
+        ),
+        (
+            "edge_margin_mm",
+            params.edge_margin_mm,
+            params.edge_margin_mm >= 0.0,
+        ),
     ];
     for (name, value, ok) in checks {
         if !ok || !value.is_finite() {
@@ -210,7 +232,9 @@ pub fn photo_wear(before: &Contour, after: &Contour, params: &PhotoWearParams) -
     let area = area_b - area_a;
 
     let n = ((x1 - x0) / params.profile_step_mm).floor() as usize + 1;
-    let xs: Vec<f64> = (0..n).map(|i| x0 + i as f64 * params.profile_step_mm).collect();
+    let xs: Vec<f64> = (0..n)
+        .map(|i| x0 + i as f64 * params.profile_step_mm)
+        .collect();
     let yb = bottom_curve(&before.points, &xs);
     let ya = bottom_curve(&after.points, &xs);
     let mut x_mm = Vec::with_capacity(n);
@@ -266,7 +290,11 @@ mod tests {
         let p = PhotoWearParams::default();
         let w = photo_wear(&before, &after, &p).unwrap();
         let exact = h0 * l + c * l.powi(3) / 12.0;
-        assert!((w.area_mm2 - exact).abs() < 1e-6 * exact, "{} vs {exact}", w.area_mm2);
+        assert!(
+            (w.area_mm2 - exact).abs() < 1e-6 * exact,
+            "{} vs {exact}",
+            w.area_mm2
+        );
         let m = exact * 20.0 * 1.12e-3 * 1000.0;
         assert!((w.mass_loss_mg - m).abs() < 1e-6 * m);
         // Profile on [0.5, 29.5] with 0.05 mm steps; chord error of the
@@ -286,12 +314,21 @@ mod tests {
         let before = block(l, hgt, |_| 0.0, 300);
         let worn = |x: f64| 0.1 + 0.0 * x;
         let clean = block(l, hgt, worn, 300);
-        let with = block(l, hgt, |x| worn(x) - (0.08 - 0.16 * (x - 10.0).abs()).max(0.0), 3000);
+        let with = block(
+            l,
+            hgt,
+            |x| worn(x) - (0.08 - 0.16 * (x - 10.0).abs()).max(0.0),
+            3000,
+        );
         let p = PhotoWearParams::default();
         let a = photo_wear(&before, &clean, &p).unwrap();
         let b = photo_wear(&before, &with, &p).unwrap();
         assert!((a.area_mm2 - 3.0).abs() < 1e-9);
-        assert!((a.area_mm2 - b.area_mm2 - 0.04).abs() < 1e-9, "{}", b.area_mm2);
+        assert!(
+            (a.area_mm2 - b.area_mm2 - 0.04).abs() < 1e-9,
+            "{}",
+            b.area_mm2
+        );
         // The particle stays 0.02 mm above the before bottom: no added area.
         assert!(b.added_area_mm2 < 1e-12);
     }

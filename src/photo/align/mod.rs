@@ -124,7 +124,12 @@ impl Exclusion {
             .iter()
             .map(|r| {
                 let g = grow * (r[2] - r[0]).abs().max((r[3] - r[1]).abs());
-                [r[0].min(r[2]) - g, r[1].min(r[3]) - g, r[0].max(r[2]) + g, r[1].max(r[3]) + g]
+                [
+                    r[0].min(r[2]) - g,
+                    r[1].min(r[3]) - g,
+                    r[0].max(r[2]) + g,
+                    r[1].max(r[3]) + g,
+                ]
             })
             .collect()
     }
@@ -186,7 +191,11 @@ pub enum AlignError {
     #[error("too few keypoints (before {before}, after {after}): the photos are featureless or the excluded block covers them")]
     TooFewKeypoints { before: usize, after: usize },
     #[error("only {matches} descriptor matches, {inliers} RANSAC inliers (need {min}): the photos likely show different scenes, or are too blurred or dark to match")]
-    TooFewInliers { matches: usize, inliers: usize, min: usize },
+    TooFewInliers {
+        matches: usize,
+        inliers: usize,
+        min: usize,
+    },
     #[error("degenerate transform from {inliers} inliers ({reason}): the photos likely show different scenes or the matched points are clustered")]
     Degenerate { inliers: usize, reason: String },
     #[error("photo of {width}x{height} px is too small to align")]
@@ -210,11 +219,19 @@ pub fn work_factor(w: u32, h: u32, work_max_dim: u32) -> u32 {
 
 /// Align two grey photos of the same scene: find the before -> after pixel
 /// transform (Section 2.5.1). `exclude` lists the block regions.
-pub fn align(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params: &AlignParams) -> Result<Alignment, AlignError> {
+pub fn align(
+    before: &GrayImage,
+    after: &GrayImage,
+    exclude: &Exclusion,
+    params: &AlignParams,
+) -> Result<Alignment, AlignError> {
     for img in [before, after] {
         let (w, h) = img.dimensions();
         if w < 64 || h < 64 {
-            return Err(AlignError::TooSmall { width: w, height: h });
+            return Err(AlignError::TooSmall {
+                width: w,
+                height: h,
+            });
         }
     }
     match params.backend {
@@ -227,11 +244,16 @@ pub fn align(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params:
 }
 
 /// Check the estimated transform and the spread of its support.
-pub(crate) fn check_transform(t: &Affine2, inlier_pts: &[[f64; 2]], size: (u32, u32), params: &AlignParams) -> Result<(), AlignError> {
+pub(crate) fn check_transform(
+    t: &Affine2,
+    inlier_pts: &[[f64; 2]],
+    size: (u32, u32),
+    params: &AlignParams,
+) -> Result<(), AlignError> {
     let n = inlier_pts.len();
     let s = t.scale();
     let [lo, hi] = params.ransac.scale_range;
-    if !(t.det() > 0.0) || !s.is_finite() || s < lo || s > hi {
+    if t.det().is_nan() || t.det() <= 0.0 || !s.is_finite() || s < lo || s > hi {
         return Err(AlignError::Degenerate {
             inliers: n,
             reason: format!("scale {s:.3} outside [{lo}, {hi}] or a reflection"),
@@ -249,7 +271,9 @@ pub(crate) fn check_transform(t: &Affine2, inlier_pts: &[[f64; 2]], size: (u32, 
         }
     }
     // Spread of the support: standard deviation of the inlier positions.
-    let m = inlier_pts.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
+    let m = inlier_pts
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
     let m = [m[0] / n as f64, m[1] / n as f64];
     let var = inlier_pts
         .iter()
@@ -270,7 +294,12 @@ pub(crate) fn check_transform(t: &Affine2, inlier_pts: &[[f64; 2]], size: (u32, 
     Ok(())
 }
 
-fn align_native(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params: &AlignParams) -> Result<Alignment, AlignError> {
+fn align_native(
+    before: &GrayImage,
+    after: &GrayImage,
+    exclude: &Exclusion,
+    params: &AlignParams,
+) -> Result<Alignment, AlignError> {
     let ex_b = Exclusion::grown(&exclude.before, params.exclude_grow);
     let ex_a = Exclusion::grown(&exclude.after, params.exclude_grow);
     let fb = work_factor(before.width(), before.height(), params.work_max_dim);
@@ -278,16 +307,26 @@ fn align_native(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, para
     let wb = warp::downsample_box(before, fb);
     let wa = warp::downsample_box(after, fa);
     let (fbf, faf) = (fb as f64, fa as f64);
-    let (kb, db) = orb::detect(&wb, &params.orb, &|p| !Exclusion::hits(&ex_b, transform::from_level(p, fbf)));
-    let (ka, da) = orb::detect(&wa, &params.orb, &|p| !Exclusion::hits(&ex_a, transform::from_level(p, faf)));
+    let (kb, db) = orb::detect(&wb, &params.orb, &|p| {
+        !Exclusion::hits(&ex_b, transform::from_level(p, fbf))
+    });
+    let (ka, da) = orb::detect(&wa, &params.orb, &|p| {
+        !Exclusion::hits(&ex_a, transform::from_level(p, faf))
+    });
     if kb.len() < params.min_inliers || ka.len() < params.min_inliers {
         return Err(AlignError::TooFewKeypoints {
             before: kb.len(),
             after: ka.len(),
         });
     }
-    let pb: Vec<[f64; 2]> = kb.iter().map(|k| transform::from_level(k.pos, fbf)).collect();
-    let pa: Vec<[f64; 2]> = ka.iter().map(|k| transform::from_level(k.pos, faf)).collect();
+    let pb: Vec<[f64; 2]> = kb
+        .iter()
+        .map(|k| transform::from_level(k.pos, fbf))
+        .collect();
+    let pa: Vec<[f64; 2]> = ka
+        .iter()
+        .map(|k| transform::from_level(k.pos, faf))
+        .collect();
     let matches = orb::match_descriptors(&db, &da, &params.matching);
     let src: Vec<[f64; 2]> = matches.iter().map(|m| pb[m.a]).collect();
     let dst: Vec<[f64; 2]> = matches.iter().map(|m| pa[m.b]).collect();
@@ -327,7 +366,14 @@ fn align_native(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, para
     let mut residual = fit.rms;
     let mut refined = 0;
     if params.refine.enabled {
-        if let Some(r) = refine::refine(before, after, &fit.transform, &inl_pts, params.ransac.model, &params.refine) {
+        if let Some(r) = refine::refine(
+            before,
+            after,
+            &fit.transform,
+            &inl_pts,
+            params.ransac.model,
+            &params.refine,
+        ) {
             let pts: Vec<[f64; 2]> = r.pairs.iter().map(|p| p.0).collect();
             if check_transform(&r.transform, &pts, before.dimensions(), params).is_ok() {
                 transform = r.transform;
@@ -369,11 +415,19 @@ pub fn rms_difference(a: &Affine2, b: &Affine2, pts: &[[f64; 2]]) -> f64 {
 /// downsampled so the pair is at most `max_width` px wide), all keypoints as
 /// grey circles, matched keypoints as blue circles and the RANSAC inlier
 /// matches as orange lines.
-pub fn match_image(before: &GrayImage, after: &GrayImage, al: &Alignment, max_width: u32) -> RgbImage {
+pub fn match_image(
+    before: &GrayImage,
+    after: &GrayImage,
+    al: &Alignment,
+    max_width: u32,
+) -> RgbImage {
     use imageproc::drawing::{draw_hollow_circle_mut, draw_line_segment_mut};
     let total = before.width() + after.width();
     let f = total.div_ceil(max_width.max(64)).max(1);
-    let (b, a) = (warp::downsample_box(before, f), warp::downsample_box(after, f));
+    let (b, a) = (
+        warp::downsample_box(before, f),
+        warp::downsample_box(after, f),
+    );
     let h = b.height().max(a.height());
     let mut img = RgbImage::new(b.width() + a.width(), h);
     for (x, y, p) in b.enumerate_pixels() {

@@ -6,7 +6,9 @@
 //! out. It is the reference the native backend is compared with in
 //! `treadwear bench photos`; it has no separate sub-pixel refinement stage.
 
-use super::{check_transform, Affine2, AlignError, AlignParams, Alignment, Backend, Exclusion, MatchDebug};
+use super::{
+    check_transform, Affine2, AlignError, AlignParams, Alignment, Backend, Exclusion, MatchDebug,
+};
 use image::GrayImage;
 use opencv::core::{self, Mat, Point2f, Vector};
 use opencv::prelude::*;
@@ -32,17 +34,28 @@ fn mask_for(img: &GrayImage, rects: &[[f64; 4]]) -> Vec<u8> {
 }
 
 /// Align with OpenCV; same inputs and result type as the native backend.
-pub fn align_opencv(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, params: &AlignParams) -> Result<Alignment, AlignError> {
+pub fn align_opencv(
+    before: &GrayImage,
+    after: &GrayImage,
+    exclude: &Exclusion,
+    params: &AlignParams,
+) -> Result<Alignment, AlignError> {
     let ex_b = Exclusion::grown(&exclude.before, params.exclude_grow);
     let ex_a = Exclusion::grown(&exclude.after, params.exclude_grow);
     let mb = mask_for(before, &ex_b);
     let ma = mask_for(after, &ex_a);
     let mat = |img: &GrayImage| -> Result<Mat, AlignError> {
-        let m = Mat::new_rows_cols_with_data::<u8>(img.height() as i32, img.width() as i32, img.as_raw()).map_err(cv)?;
+        let m = Mat::new_rows_cols_with_data::<u8>(
+            img.height() as i32,
+            img.width() as i32,
+            img.as_raw(),
+        )
+        .map_err(cv)?;
         m.try_clone().map_err(cv)
     };
     let mmask = |m: &[u8], img: &GrayImage| -> Result<Mat, AlignError> {
-        let mm = Mat::new_rows_cols_with_data::<u8>(img.height() as i32, img.width() as i32, m).map_err(cv)?;
+        let mm = Mat::new_rows_cols_with_data::<u8>(img.height() as i32, img.width() as i32, m)
+            .map_err(cv)?;
         mm.try_clone().map_err(cv)
     };
     let (ib, ia) = (mat(before)?, mat(after)?);
@@ -63,8 +76,10 @@ pub fn align_opencv(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, 
     let mut ka = Vector::<core::KeyPoint>::new();
     let mut db = Mat::default();
     let mut da = Mat::default();
-    orb.detect_and_compute(&ib, &kmb, &mut kb, &mut db, false).map_err(cv)?;
-    orb.detect_and_compute(&ia, &kma, &mut ka, &mut da, false).map_err(cv)?;
+    orb.detect_and_compute(&ib, &kmb, &mut kb, &mut db, false)
+        .map_err(cv)?;
+    orb.detect_and_compute(&ia, &kma, &mut ka, &mut da, false)
+        .map_err(cv)?;
     if kb.len() < params.min_inliers || ka.len() < params.min_inliers {
         return Err(AlignError::TooFewKeypoints {
             before: kb.len(),
@@ -73,7 +88,9 @@ pub fn align_opencv(before: &GrayImage, after: &GrayImage, exclude: &Exclusion, 
     }
     let matcher = features2d::BFMatcher::new(core::NORM_HAMMING, true).map_err(cv)?;
     let mut matches = Vector::<core::DMatch>::new();
-    matcher.train_match(&db, &da, &mut matches, &core::no_array()).map_err(cv)?;
+    matcher
+        .train_match(&db, &da, &mut matches, &core::no_array())
+        .map_err(cv)?;
     let too_few = |n: usize, inl: usize| AlignError::TooFewInliers {
         matches: n,
         inliers: inl,

@@ -156,8 +156,10 @@ fn harris(img: &GrayImage, x: u32, y: u32, k: f32) -> f32 {
     for yy in cy - 3..=cy + 3 {
         for xx in cx - 3..=cx + 3 {
             let at = |dx: i64, dy: i64| p[((yy + dy) as usize) * w + (xx + dx) as usize] as f32;
-            let ix = (at(1, -1) + 2.0 * at(1, 0) + at(1, 1)) - (at(-1, -1) + 2.0 * at(-1, 0) + at(-1, 1));
-            let iy = (at(-1, 1) + 2.0 * at(0, 1) + at(1, 1)) - (at(-1, -1) + 2.0 * at(0, -1) + at(1, -1));
+            let ix = (at(1, -1) + 2.0 * at(1, 0) + at(1, 1))
+                - (at(-1, -1) + 2.0 * at(-1, 0) + at(-1, 1));
+            let iy = (at(-1, 1) + 2.0 * at(0, 1) + at(1, 1))
+                - (at(-1, -1) + 2.0 * at(0, -1) + at(1, -1));
             a += ix * ix;
             b += iy * iy;
             c += ix * iy;
@@ -220,7 +222,7 @@ fn centroid_angle(img: &GrayImage, x: u32, y: u32) -> f64 {
 fn pattern() -> &'static [[f32; 4]; 256] {
     static P: OnceLock<[[f32; 4]; 256]> = OnceLock::new();
     P.get_or_init(|| {
-        let mut rng = SplitMix64(0x0_0b_b21e_f256);
+        let mut rng = SplitMix64(0x000b_b21e_f256);
         let sigma = 31.0 / 5.0;
         let lim = (PATCH_RADIUS - 1) as f64;
         let mut point = || loop {
@@ -267,7 +269,13 @@ fn steered_brief(smooth: &GrayImage, x: u32, y: u32, angle: f64) -> Descriptor {
 /// FAST-9 corners with 3x3 non-maximum suppression on the FAST score, at
 /// least `border` px from the edge. Lowers the threshold (down to
 /// `min_threshold`) until `want` corners survive or the floor is reached.
-fn fast_nms(img: &GrayImage, threshold: u8, min_threshold: u8, want: usize, border: u32) -> Vec<(u32, u32, u8)> {
+fn fast_nms(
+    img: &GrayImage,
+    threshold: u8,
+    min_threshold: u8,
+    want: usize,
+    border: u32,
+) -> Vec<(u32, u32, u8)> {
     let (w, h) = img.dimensions();
     let mut t = threshold.max(1);
     loop {
@@ -312,7 +320,11 @@ fn fast_nms(img: &GrayImage, threshold: u8, min_threshold: u8, want: usize, bord
 /// Detect oriented FAST keypoints on an image pyramid and compute their
 /// steered BRIEF descriptors. `allow(pos)` filters keypoints by their
 /// position in the input frame (e.g. to exclude the block).
-pub fn detect(img: &GrayImage, params: &OrbParams, allow: &dyn Fn([f64; 2]) -> bool) -> (Vec<Keypoint>, Vec<Descriptor>) {
+pub fn detect(
+    img: &GrayImage,
+    params: &OrbParams,
+    allow: &dyn Fn([f64; 2]) -> bool,
+) -> (Vec<Keypoint>, Vec<Descriptor>) {
     let (w0, h0) = img.dimensions();
     let border = PATCH_RADIUS as u32 + 2;
     let nl = params.n_levels.max(1);
@@ -323,11 +335,18 @@ pub fn detect(img: &GrayImage, params: &OrbParams, allow: &dyn Fn([f64; 2]) -> b
     let mut descs = Vec::new();
     for l in 0..nl {
         let s = params.scale_factor.powi(l as i32);
-        let (w, h) = ((w0 as f64 / s).round() as u32, (h0 as f64 / s).round() as u32);
+        let (w, h) = (
+            (w0 as f64 / s).round() as u32,
+            (h0 as f64 / s).round() as u32,
+        );
         if w <= 2 * border + 8 || h <= 2 * border + 8 {
             break;
         }
-        let level = if l == 0 { img.clone() } else { resize_bilinear(img, w, h) };
+        let level = if l == 0 {
+            img.clone()
+        } else {
+            resize_bilinear(img, w, h)
+        };
         let (sx, sy) = (w0 as f64 / w as f64, h0 as f64 / h as f64);
         let budget = ((params.n_features as f64 * f.powi(l as i32) / norm).round() as usize).max(1);
         let to_input = |x: u32, y: u32| [(x as f64 + 0.5) * sx - 0.5, (y as f64 + 0.5) * sy - 0.5];
@@ -405,7 +424,11 @@ pub fn match_descriptors(a: &[Descriptor], b: &[Descriptor], params: &MatchParam
         if params.cross_check && col_best[j].1 != i {
             continue;
         }
-        out.push(Match { a: i, b: j, distance: d1 });
+        out.push(Match {
+            a: i,
+            b: j,
+            distance: d1,
+        });
     }
     out
 }
@@ -418,13 +441,16 @@ mod tests {
     fn hamming_counts_bits() {
         let a = [0u64, u64::MAX, 0b1011, 0];
         let b = [1u64, u64::MAX, 0, 1 << 63];
-        assert_eq!(hamming(&a, &b), 1 + 0 + 3 + 1);
+        // Word by word: 1 + 0 + 3 + 1 differing bits.
+        assert_eq!(hamming(&a, &b), 5);
     }
 
     #[test]
     fn centroid_angle_points_to_bright_side() {
         // Bright half-plane to the lower right (row down): angle ~ +45 degrees.
-        let img = GrayImage::from_fn(41, 41, |x, y| image::Luma([if x + y > 40 { 200 } else { 20 }]));
+        let img = GrayImage::from_fn(41, 41, |x, y| {
+            image::Luma([if x + y > 40 { 200 } else { 20 }])
+        });
         let a = centroid_angle(&img, 20, 20).to_degrees();
         assert!((a - 45.0).abs() < 1.0, "angle {a}");
     }

@@ -58,7 +58,7 @@ impl Default for RansacParams {
             max_iterations: 4000,
             scale_range: [0.5, 2.0],
             min_sample_separation: 10.0,
-            seed: 0x5eed_0f_a119,
+            seed: 0x005e_ed0f_a119,
         }
     }
 }

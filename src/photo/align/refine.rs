@@ -74,6 +74,7 @@ pub struct Refined {
 
 /// Solve the 4x4 symmetric system `N x = b` by Gaussian elimination with
 /// partial pivoting; `None` when singular.
+#[allow(clippy::needless_range_loop)] // index notation mirrors the elimination
 fn solve4(mut n: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
     for k in 0..4 {
         let p = (k..4).max_by(|&i, &j| n[i][k].abs().total_cmp(&n[j][k].abs()))?;
@@ -100,7 +101,14 @@ fn solve4(mut n: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
 
 /// Refine one patch on one level. Returns the refined after point (level
 /// coordinates) for the before pixel `c`.
-fn refine_patch(before: &GrayImage, after: &GrayImage, t: &Affine2, c: [i32; 2], p: &RefineParams) -> Option<[f64; 2]> {
+#[allow(clippy::needless_range_loop)] // normal equations in index notation
+fn refine_patch(
+    before: &GrayImage,
+    after: &GrayImage,
+    t: &Affine2,
+    c: [i32; 2],
+    p: &RefineParams,
+) -> Option<[f64; 2]> {
     let r = p.patch_radius;
     let (w, h) = before.dimensions();
     if c[0] - r < 0 || c[1] - r < 0 || c[0] + r >= w as i32 || c[1] + r >= h as i32 {
@@ -126,7 +134,10 @@ fn refine_patch(before: &GrayImage, after: &GrayImage, t: &Affine2, c: [i32; 2],
     let q0 = t.apply([c[0] as f64, c[1] as f64]);
     // A^{-T} maps gradients w.r.t. the patch offset u to gradients w.r.t. d.
     let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    let ait = [[a[1][1] / det, -a[1][0] / det], [-a[0][1] / det, a[0][0] / det]];
+    let ait = [
+        [a[1][1] / det, -a[1][0] / det],
+        [-a[0][1] / det, a[0][0] / det],
+    ];
     let ext = side + 2;
     let mut wv = vec![0f64; ext * ext];
     let mut d = [0.0f64; 2];
@@ -198,7 +209,11 @@ fn refine_patch(before: &GrayImage, after: &GrayImage, t: &Affine2, c: [i32; 2],
 }
 
 /// Least-squares fit with iterative rejection of residual outliers.
-fn robust_fit(model: Model, pairs: &[([f64; 2], [f64; 2])], k: f64) -> Option<(Affine2, Vec<usize>, f64)> {
+fn robust_fit(
+    model: Model,
+    pairs: &[([f64; 2], [f64; 2])],
+    k: f64,
+) -> Option<(Affine2, Vec<usize>, f64)> {
     let mut keep: Vec<usize> = (0..pairs.len()).collect();
     for _ in 0..4 {
         let src: Vec<[f64; 2]> = keep.iter().map(|&i| pairs[i].0).collect();
@@ -257,7 +272,8 @@ pub fn refine(
     let mut t = *initial;
     let mut last = None;
     let half = (downsample_box(before, 2), downsample_box(after, 2));
-    let levels: [(f64, &GrayImage, &GrayImage); 2] = [(2.0, &half.0, &half.1), (1.0, before, after)];
+    let levels: [(f64, &GrayImage, &GrayImage); 2] =
+        [(2.0, &half.0, &half.1), (1.0, before, after)];
     for (f, b, a) in levels {
         let tl = t.rescaled(f);
         let mut pairs = Vec::new();
@@ -265,10 +281,7 @@ pub fn refine(
             let pl = to_level(*p, f);
             let c = [pl[0].round() as i32, pl[1].round() as i32];
             if let Some(q) = refine_patch(b, a, &tl, c, params) {
-                pairs.push((
-                    from_level([c[0] as f64, c[1] as f64], f),
-                    from_level(q, f),
-                ));
+                pairs.push((from_level([c[0] as f64, c[1] as f64], f), from_level(q, f)));
             }
         }
         if pairs.len() < model.sample_size() + 4 {
@@ -292,9 +305,16 @@ mod tests {
 
     #[test]
     fn solve4_inverts() {
-        let n = [[4.0, 1.0, 0.0, 0.5], [1.0, 3.0, 0.2, 0.0], [0.0, 0.2, 2.0, 0.1], [0.5, 0.0, 0.1, 1.0]];
+        let n = [
+            [4.0, 1.0, 0.0, 0.5],
+            [1.0, 3.0, 0.2, 0.0],
+            [0.0, 0.2, 2.0, 0.1],
+            [0.5, 0.0, 0.1, 1.0],
+        ];
         let x = [1.0, -2.0, 0.5, 3.0];
-        let b: Vec<f64> = (0..4).map(|i| (0..4).map(|j| n[i][j] * x[j]).sum()).collect();
+        let b: Vec<f64> = (0..4)
+            .map(|i| (0..4).map(|j| n[i][j] * x[j]).sum())
+            .collect();
         let s = solve4(n, [b[0], b[1], b[2], b[3]]).unwrap();
         for k in 0..4 {
             assert!((s[k] - x[k]).abs() < 1e-12);

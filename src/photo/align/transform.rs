@@ -106,9 +106,7 @@ impl Affine2 {
     /// the linear map (exact for a similarity).
     pub fn rotation_deg(&self) -> f64 {
         let m = &self.m;
-        (m[1][0] - m[0][1])
-            .atan2(m[0][0] + m[1][1])
-            .to_degrees()
+        (m[1][0] - m[0][1]).atan2(m[0][0] + m[1][1]).to_degrees()
     }
 
     /// The same map expressed on images resampled by `factor` (a pixel of

@@ -20,7 +20,12 @@ pub fn sample_bilinear(img: &GrayImage, x: f64, y: f64) -> Option<f32> {
     let p = img.as_raw();
     let i = (y0 * w + x0) as usize;
     let w = w as usize;
-    let (a, b, c, d) = (p[i] as f32, p[i + 1] as f32, p[i + w] as f32, p[i + w + 1] as f32);
+    let (a, b, c, d) = (
+        p[i] as f32,
+        p[i + 1] as f32,
+        p[i + w] as f32,
+        p[i + w + 1] as f32,
+    );
     let top = a + fx * (b - a);
     let bot = c + fx * (d - c);
     Some(top + fy * (bot - top))
@@ -58,7 +63,8 @@ pub fn sample_bicubic(img: &GrayImage, x: f64, y: f64) -> Option<f32> {
     let mut acc = 0f32;
     for (j, wyj) in wy.iter().enumerate() {
         let r = &p[(y0 + j) * w + x0..(y0 + j) * w + x0 + 4];
-        let row = wx[0] * r[0] as f32 + wx[1] * r[1] as f32 + wx[2] * r[2] as f32 + wx[3] * r[3] as f32;
+        let row =
+            wx[0] * r[0] as f32 + wx[1] * r[1] as f32 + wx[2] * r[2] as f32 + wx[3] * r[3] as f32;
         acc += wyj * row;
     }
     Some(acc)
