@@ -1,12 +1,202 @@
-//! `treadwear fit`.
+//! `treadwear fit yeoh|prony`: parameter identification (Section 2.3.1-2.3.2).
 
 use crate::error::{Error, Result};
+use crate::identify::{Mode, PronyFitParams};
+use crate::material::MaterialFile;
+use crate::pipeline::fit::{fit_prony_file, fit_yeoh_file};
+use std::path::PathBuf;
 
 /// Arguments of `treadwear fit`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(subcommand)]
+    pub what: What,
+}
+
+/// What to identify.
+#[derive(Debug, clap::Subcommand)]
+pub enum What {
+    /// Yeoh C10, C20, C30 from homogeneous tests (Eq. 20-32).
+    Yeoh(YeohArgs),
+    /// Prony series from a storage/loss master curve (Eq. 33-39).
+    Prony(PronyArgs),
+}
+
+/// Arguments of `treadwear fit yeoh`.
+#[derive(Debug, clap::Args)]
+pub struct YeohArgs {
+    /// CSV with columns mode,stretch,nominal_stress_mpa.
+    pub data: PathBuf,
+    /// Modes to fit, comma-separated (uniaxial, equibiaxial, pure_shear).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "uniaxial,equibiaxial,pure_shear"
+    )]
+    pub modes: Vec<String>,
+    /// Output folder for yeoh.toml and yeoh_fit.svg.
+    #[arg(long, default_value = "out/fit")]
+    pub out: PathBuf,
+}
+
+/// Arguments of `treadwear fit prony`.
+#[derive(Debug, clap::Args)]
+pub struct PronyArgs {
+    /// CSV with columns frequency_hz,storage_mpa,loss_mpa.
+    pub data: PathBuf,
+    /// Number of Maxwell branches n.
+    #[arg(long, default_value_t = 15)]
+    pub branches: usize,
+    /// Long-term C10 (MPa) for the long-term factor of Eq. 39.
+    #[arg(long)]
+    pub c10: Option<f64>,
+    /// Poisson's ratio for Eq. 39 (with --c10).
+    #[arg(long, default_value_t = 0.49)]
+    pub poisson: f64,
+    /// material.toml to take C10 and ν from (its [maxwell] is replaced in the output).
+    #[arg(long)]
+    pub material: Option<PathBuf>,
+    /// Storage weight w' (the loss weight is 1 - w').
+    #[arg(long, default_value_t = 1.0 / 3.0)]
+    pub w_storage: f64,
+    /// Skip the joint refinement: the paper's scheme only.
+    #[arg(long)]
+    pub no_refine: bool,
+    /// Output folder for prony.toml and prony_fit.svg.
+    #[arg(long, default_value = "out/fit")]
+    pub out: PathBuf,
+}
 
 /// Run `treadwear fit`.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("fit", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    match &args.what {
+        What::Yeoh(a) => run_yeoh(a),
+        What::Prony(a) => run_prony(a),
+    }
+}
+
+fn run_yeoh(a: &YeohArgs) -> Result<()> {
+    let mut modes = Vec::new();
+    for m in &a.modes {
+        let mode = Mode::parse(m).ok_or_else(|| Error::Argument {
+            name: "--modes".into(),
+            value: m.clone(),
+            reason: "expected uniaxial, equibiaxial or pure_shear".into(),
+        })?;
+        if !modes.contains(&mode) {
+            modes.push(mode);
+        }
+    }
+    let out = fit_yeoh_file(&a.data, &modes, &a.out)?;
+    println!(
+        "# Yeoh fit of {} (Eq. 31, least squares by QR)",
+        a.data.display()
+    );
+    for s in &out.fit.per_mode {
+        println!(
+            "# {:<12} {:3} points  R^2 = {:.5}  RMS = {:.4} MPa",
+            s.mode.name(),
+            s.points,
+            s.r2,
+            s.rms
+        );
+    }
+    println!("# all modes: RMS = {:.4} MPa", out.fit.rms);
+    print!("{}", out.toml);
+    for f in &out.files {
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+fn run_prony(a: &PronyArgs) -> Result<()> {
+    let material = match &a.material {
+        Some(p) => Some(MaterialFile::read(p)?),
+        None => None,
+    };
+    let (c10, poisson) = match (&material, a.c10) {
+        (Some(m), None) => (m.yeoh.c10, m.yeoh.poisson),
+        (None, Some(c)) => (c, a.poisson),
+        (Some(_), Some(_)) => {
+            return Err(Error::Argument {
+                name: "--c10".into(),
+                value: format!("{:?}", a.c10),
+                reason: "give either --c10 or --material, not both".into(),
+            })
+        }
+        (None, None) => {
+            return Err(Error::Argument {
+                name: "--c10".into(),
+                value: "(none)".into(),
+                reason: "the long-term factor (Eq. 39) needs C10: give --c10 C or --material FILE"
+                    .into(),
+            })
+        }
+    };
+    if !(c10.is_finite() && c10 > 0.0) {
+        return Err(Error::Argument {
+            name: "--c10".into(),
+            value: c10.to_string(),
+            reason: "must be > 0".into(),
+        });
+    }
+    if !(a.w_storage.is_finite() && (0.0..=1.0).contains(&a.w_storage)) {
+        return Err(Error::Argument {
+            name: "--w-storage".into(),
+            value: a.w_storage.to_string(),
+            reason: "must lie in [0, 1]".into(),
+        });
+    }
+    if a.branches == 0 {
+        return Err(Error::Argument {
+            name: "--branches".into(),
+            value: "0".into(),
+            reason: "must be at least 1".into(),
+        });
+    }
+    let params = PronyFitParams {
+        branches: a.branches,
+        w_storage: a.w_storage,
+        w_loss: 1.0 - a.w_storage,
+        c10,
+        poisson,
+        refine: !a.no_refine,
+        ..PronyFitParams::default()
+    };
+    let out = fit_prony_file(&a.data, material.as_ref(), &params, &a.out)?;
+    let f = &out.fit;
+    println!(
+        "# Prony fit of {} (Eq. 33-39), n = {} requested",
+        a.data.display(),
+        a.branches
+    );
+    println!(
+        "# Eq. 38 error: log-spaced tau (Eq. 33) {:.4}",
+        f.error_initial
+    );
+    println!(
+        "#               fit 1 (adapted tau)     {:.4}",
+        f.error_adapted
+    );
+    println!(
+        "#               after Eq. 39 loop        {:.4}  (f_inf = {:.5} -> 1 in {} iterations)",
+        f.error_paper, f.f_inf_initial, f.long_term_iterations
+    );
+    println!(
+        "#               final                    {:.4}",
+        f.error_final
+    );
+    println!(
+        "# branches kept {} (removed {}), gamma_inf = {:.5}, E0 = {:.3} MPa, E_inf = {:.4} MPa",
+        f.prony.len(),
+        f.removed,
+        f.prony.gamma_inf(),
+        f.e0,
+        f.prony.gamma_inf() * f.e0
+    );
+    print!("{}", out.toml);
+    for p in &out.files {
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
 }

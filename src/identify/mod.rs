@@ -1,1 +1,10 @@
-//! Parameter identification: Yeoh (Eq. 29-32), Prony series (Eq. 33-39).
+//! Parameter identification: Yeoh (Eq. 20-32), Prony series (Eq. 33-39).
+
+mod error;
+pub mod lstsq;
+pub mod prony;
+pub mod yeoh;
+
+pub use error::IdentifyError;
+pub use prony::{fit_prony, master_curve, MasterPoint, PronyFit, PronyFitParams};
+pub use yeoh::{fit_yeoh, Mode, ModeStats, TestPoint, YeohFit, YeohFitParams};
