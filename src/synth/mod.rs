@@ -1,1 +1,33 @@
 //! Synthetic photos and lab data with known ground truth.
+//!
+//! There are no real lab photos in this project, so every accuracy figure of
+//! the photo stages is measured against scenes rendered here: a black rubber
+//! block glued under an aluminium mount in front of a dark yellowish board
+//! (the paper's Fig. 9a), photographed after pre-conditioning and after a
+//! wear test, with the camera moved in between (Section 2.5.1). The truth
+//! (outlines in mm and px, transforms, worn area and mass loss) is exact
+//! because the outlines are analytic (see [`shape`]).
+//!
+//! - [`spec`]: what a case is ([`CaseSpec`]) and the benchmark cases.
+//! - [`shape`]: analytic pre-conditioned and worn outlines, stuck particles.
+//! - [`scene`]: board, ruler, print, marks, mount and glue in scene mm.
+//! - [`raster`]: exact area coverage (anti-aliasing) of the outline.
+//! - [`nuisance`]: defocus, sensor noise, JPEG.
+//! - [`render`]: both photos and the [`Truth`].
+
+pub mod campaign;
+pub mod noise;
+pub mod nuisance;
+pub mod raster;
+pub mod render;
+pub mod rng;
+pub mod scene;
+pub mod shape;
+pub mod spec;
+pub mod transform;
+pub mod truth;
+
+pub use render::{render_pair, SynthPair};
+pub use spec::{bench_cases, CaseSpec, FIELD_MM};
+pub use transform::Mat3;
+pub use truth::Truth;
