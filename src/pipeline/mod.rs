@@ -2,3 +2,4 @@
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
 
 pub mod fit;
+pub mod samples;
