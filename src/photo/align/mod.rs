@@ -12,7 +12,7 @@
 //! 3. brute-force Hamming matching both ways with cross-check and ratio test;
 //! 4. RANSAC for a similarity (or affine) transform with a least-squares
 //!    refit on the inliers ([`ransac`]);
-//! 5. sub-pixel Lucas-Kanade refinement of the inliers on the half- and
+//! 5. sub-pixel Lucas-Kanade refinement of the inliers on the working and
 //!    full-resolution images and a robust refit ([`refine`]): keypoints on
 //!    pyramid levels alone are good to a fraction of a working pixel, the
 //!    wear measurement needs a small fraction of a full-resolution pixel;
@@ -99,7 +99,7 @@ impl Default for AlignParams {
     fn default() -> Self {
         AlignParams {
             backend: Backend::Native,
-            work_max_dim: 1200,
+            work_max_dim: 1000,
             orb: OrbParams::default(),
             matching: MatchParams::default(),
             ransac: RansacParams::default(),
@@ -174,6 +174,8 @@ pub struct Alignment {
     pub residual_px: f64,
     /// Keypoints and matches for the debug image.
     pub debug: MatchDebug,
+    /// Wall time per step, s, in order.
+    pub stage_wall_s: Vec<(&'static str, f64)>,
 }
 
 impl Alignment {
@@ -300,6 +302,12 @@ fn align_native(
     exclude: &Exclusion,
     params: &AlignParams,
 ) -> Result<Alignment, AlignError> {
+    let mut clock = std::time::Instant::now();
+    let mut stages = Vec::new();
+    let mut lap = |name: &'static str| {
+        stages.push((name, clock.elapsed().as_secs_f64()));
+        clock = std::time::Instant::now();
+    };
     let ex_b = Exclusion::grown(&exclude.before, params.exclude_grow);
     let ex_a = Exclusion::grown(&exclude.after, params.exclude_grow);
     let fb = work_factor(before.width(), before.height(), params.work_max_dim);
@@ -307,12 +315,14 @@ fn align_native(
     let wb = warp::downsample_box(before, fb);
     let wa = warp::downsample_box(after, fa);
     let (fbf, faf) = (fb as f64, fa as f64);
+    lap("downsample");
     let (kb, db) = orb::detect(&wb, &params.orb, &|p| {
         !Exclusion::hits(&ex_b, transform::from_level(p, fbf))
     });
     let (ka, da) = orb::detect(&wa, &params.orb, &|p| {
         !Exclusion::hits(&ex_a, transform::from_level(p, faf))
     });
+    lap("orb");
     if kb.len() < params.min_inliers || ka.len() < params.min_inliers {
         return Err(AlignError::TooFewKeypoints {
             before: kb.len(),
@@ -328,6 +338,7 @@ fn align_native(
         .map(|k| transform::from_level(k.pos, faf))
         .collect();
     let matches = orb::match_descriptors(&db, &da, &params.matching);
+    lap("match");
     let src: Vec<[f64; 2]> = matches.iter().map(|m| pb[m.a]).collect();
     let dst: Vec<[f64; 2]> = matches.iter().map(|m| pa[m.b]).collect();
     let mut debug = MatchDebug {
@@ -355,6 +366,7 @@ fn align_native(
         return Err(too_few(fit.n_inliers));
     }
     debug.inlier = fit.inliers.clone();
+    lap("ransac");
     let inl_pts: Vec<[f64; 2]> = src
         .iter()
         .zip(&fit.inliers)
@@ -366,9 +378,15 @@ fn align_native(
     let mut residual = fit.rms;
     let mut refined = 0;
     if params.refine.enabled {
+        let coarse = (fb == fa).then_some(refine::Coarse {
+            factor: fb,
+            before: &wb,
+            after: &wa,
+        });
         if let Some(r) = refine::refine(
             before,
             after,
+            coarse,
             &fit.transform,
             &inl_pts,
             params.ransac.model,
@@ -381,6 +399,7 @@ fn align_native(
                 refined = r.used;
             }
         }
+        lap("refine");
     }
     Ok(Alignment {
         before_to_after: transform,
@@ -391,6 +410,7 @@ fn align_native(
         refined,
         residual_px: residual,
         debug,
+        stage_wall_s: stages,
     })
 }
 

@@ -171,5 +171,6 @@ pub fn align_opencv(
             matches: pairs,
             inlier: flags,
         },
+        stage_wall_s: Vec::new(),
     })
 }

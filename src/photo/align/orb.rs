@@ -18,7 +18,7 @@
 //!   is not rotation invariant, and the after photo is rotated. Here the 256
 //!   test pairs are rotated by each keypoint's orientation (ORB Sec. 4.1) and
 //!   read from a Gaussian-smoothed image (sigma 2, as ORB smooths before the
-//!   tests). The pairs are drawn i.i.d. Gaussian (BRIEF's sampling G II,
+//!   tests; [`gaussian_blur`], integer separable, for speed). The pairs are drawn i.i.d. Gaussian (BRIEF's sampling G II,
 //!   sigma = 31/5, clipped to the radius-15 disc) from a fixed seed rather
 //!   than ORB's learned, decorrelated set; the match tests in this module
 //!   measure the resulting rotation invariance.
@@ -58,7 +58,7 @@ pub struct OrbParams {
 impl Default for OrbParams {
     fn default() -> Self {
         OrbParams {
-            n_features: 2500,
+            n_features: 1500,
             n_levels: 4,
             scale_factor: 1.2,
             fast_threshold: 20,
@@ -144,6 +144,62 @@ pub fn resize_bilinear(img: &GrayImage, w: u32, h: u32) -> GrayImage {
         }
     }
     GrayImage::from_raw(w, h, out).expect("buffer size")
+}
+
+/// Separable Gaussian blur with an integer kernel (weights sum to 2^12,
+/// radius `ceil(3 sigma)`, borders clamped). Written here because
+/// `imageproc::filter::gaussian_blur_f32` converts through `f32` images and
+/// was the slowest step of the detector (4x the rest on a 1 MP level).
+pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
+    if sigma <= 0.0 {
+        return img.clone();
+    }
+    let r = (3.0 * sigma).ceil() as i32;
+    let raw: Vec<f64> = (-r..=r)
+        .map(|x| (-(x * x) as f64 / (2.0 * (sigma as f64).powi(2))).exp())
+        .collect();
+    let sum: f64 = raw.iter().sum();
+    let mut k: Vec<u32> = raw.iter().map(|v| (v / sum * 4096.0).round() as u32).collect();
+    let ks: u32 = k.iter().sum();
+    k[r as usize] = (k[r as usize] + 4096).saturating_sub(ks);
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let src = img.as_raw();
+    let mut tmp = vec![0u8; w * h];
+    for y in 0..h {
+        let row = &src[y * w..(y + 1) * w];
+        let out = &mut tmp[y * w..(y + 1) * w];
+        for x in 0..w {
+            let mut acc = 2048u32;
+            if x as i32 >= r && (x as i32) + r < w as i32 {
+                let base = x - r as usize;
+                for (i, kv) in k.iter().enumerate() {
+                    acc += kv * row[base + i] as u32;
+                }
+            } else {
+                for (i, kv) in k.iter().enumerate() {
+                    let xx = (x as i32 + i as i32 - r).clamp(0, w as i32 - 1) as usize;
+                    acc += kv * row[xx] as u32;
+                }
+            }
+            out[x] = (acc >> 12).min(255) as u8;
+        }
+    }
+    let mut out = vec![0u8; w * h];
+    let mut acc = vec![0u32; w];
+    for y in 0..h {
+        acc.iter_mut().for_each(|a| *a = 2048);
+        for (i, kv) in k.iter().enumerate() {
+            let yy = (y as i32 + i as i32 - r).clamp(0, h as i32 - 1) as usize;
+            let row = &tmp[yy * w..(yy + 1) * w];
+            for (a, &v) in acc.iter_mut().zip(row) {
+                *a += kv * v as u32;
+            }
+        }
+        for (o, a) in out[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+            *o = (a >> 12).min(255) as u8;
+        }
+    }
+    GrayImage::from_raw(w as u32, h as u32, out).expect("buffer size")
 }
 
 /// Harris measure `det(M) - k tr(M)^2` with `M` summed over a 7x7 block of
@@ -364,7 +420,7 @@ pub fn detect(
             .collect();
         ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
         ranked.truncate(budget);
-        let smooth = imageproc::filter::gaussian_blur_f32(&level, params.blur_sigma);
+        let smooth = gaussian_blur(&level, params.blur_sigma);
         for (r, x, y) in ranked {
             let angle = centroid_angle(&level, x, y);
             descs.push(steered_brief(&smooth, x, y, angle));
@@ -436,6 +492,19 @@ pub fn match_descriptors(a: &[Descriptor], b: &[Descriptor], params: &MatchParam
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blur_keeps_constants_and_mean() {
+        let c = GrayImage::from_pixel(30, 20, image::Luma([77]));
+        assert!(gaussian_blur(&c, 2.0).pixels().all(|p| p[0] == 77));
+        // A centred impulse spreads with unit mass (up to rounding).
+        let mut d = GrayImage::new(41, 41);
+        d.put_pixel(20, 20, image::Luma([255]));
+        let b = gaussian_blur(&d, 1.0);
+        let mass: u32 = b.pixels().map(|p| p[0] as u32).sum();
+        assert!((mass as i32 - 255).abs() <= 12, "{mass}");
+        assert_eq!(b.get_pixel(19, 20), b.get_pixel(21, 20));
+    }
 
     #[test]
     fn hamming_counts_bits() {

@@ -5,8 +5,8 @@
 //! full-resolution pixels for an 8-megapixel photo). Section 2.5.1 needs the
 //! two contours in one frame to ~0.01 mm, i.e. well below a pixel, so each
 //! RANSAC inlier is refined by Lucas-Kanade patch alignment (Lucas & Kanade
-//! 1981) on the full-resolution images, coarse to fine (half resolution,
-//! then full resolution), and the transform is refitted by least squares on
+//! 1981) on the full-resolution images, coarse to fine (the detector's
+//! working resolution, then full resolution), and the transform is refitted by least squares on
 //! the refined correspondences with residual-based outlier rejection.
 //!
 //! Per patch around a before point `c` (integer pixel of the level), with the
@@ -20,7 +20,7 @@
 
 use super::ransac::{fit, Model};
 use super::transform::{from_level, to_level, Affine2};
-use super::warp::{downsample_box, sample_bicubic};
+use super::warp::sample_bicubic;
 use image::GrayImage;
 
 /// Refinement settings.
@@ -38,8 +38,10 @@ pub struct RefineParams {
     pub max_shift: f64,
     /// Minimum grey-level standard deviation of a usable template.
     pub min_contrast: f64,
-    /// Most points refined (evenly subsampled if there are more).
+    /// Most points refined at full resolution (evenly subsampled if there are more).
     pub max_points: usize,
+    /// Most points refined on the coarse level.
+    pub max_points_coarse: usize,
     /// Outlier rejection: residual above `k` x 1.4826 x MAD (and above 0.1 px).
     pub outlier_k: f64,
 }
@@ -53,7 +55,8 @@ impl Default for RefineParams {
             min_ncc: 0.8,
             max_shift: 4.0,
             min_contrast: 3.0,
-            max_points: 400,
+            max_points: 250,
+            max_points_coarse: 150,
             outlier_k: 3.0,
         }
     }
@@ -255,26 +258,39 @@ fn robust_fit(
     Some((t, keep.clone(), (ss / keep.len() as f64).sqrt()))
 }
 
+/// A coarse level for [`refine`]: the photos box-downsampled by `factor`
+/// (see [`super::warp::downsample_box`]).
+pub struct Coarse<'a> {
+    pub factor: u32,
+    pub before: &'a GrayImage,
+    pub after: &'a GrayImage,
+}
+
 /// Refine `initial` (before -> after, full resolution) with Lucas-Kanade
 /// patches centred on `points` (before photo, full resolution), first on the
-/// half-resolution images then on the full-resolution ones. `None` when too
-/// few patches converge (the caller keeps the RANSAC transform).
+/// coarse level (if given; the alignment passes its working images, so the
+/// RANSAC error of a few full-resolution px is well inside the convergence
+/// range) then on the full-resolution photos. `None` when too few patches
+/// converge (the caller keeps the RANSAC transform).
 pub fn refine(
     before: &GrayImage,
     after: &GrayImage,
+    coarse: Option<Coarse<'_>>,
     initial: &Affine2,
     points: &[[f64; 2]],
     model: Model,
     params: &RefineParams,
 ) -> Option<Refined> {
-    let step = points.len().div_ceil(params.max_points.max(1)).max(1);
-    let pts: Vec<[f64; 2]> = points.iter().step_by(step).copied().collect();
     let mut t = *initial;
     let mut last = None;
-    let half = (downsample_box(before, 2), downsample_box(after, 2));
-    let levels: [(f64, &GrayImage, &GrayImage); 2] =
-        [(2.0, &half.0, &half.1), (1.0, before, after)];
-    for (f, b, a) in levels {
+    let mut levels: Vec<(f64, &GrayImage, &GrayImage, usize)> = Vec::new();
+    if let Some(c) = coarse.filter(|c| c.factor > 1) {
+        levels.push((c.factor as f64, c.before, c.after, params.max_points_coarse));
+    }
+    levels.push((1.0, before, after, params.max_points));
+    for (f, b, a, max_points) in levels {
+        let step = points.len().div_ceil(max_points.max(1)).max(1);
+        let pts: Vec<[f64; 2]> = points.iter().step_by(step).copied().collect();
         let tl = t.rescaled(f);
         let mut pairs = Vec::new();
         for p in &pts {

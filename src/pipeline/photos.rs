@@ -1,0 +1,542 @@
+//! Files <-> stages for `treadwear photos` and `treadwear align`.
+//!
+//! [`measure_pair`] is the photo-pair chain on values (contours of both
+//! photos, alignment, the after contour in the before frame, scaling to mm,
+//! wear); [`photos_command`] and [`align_command`] read a test folder
+//! (FORMATS.md) or two photos and write the results through a staged
+//! [`OutDir`].
+
+use crate::compare::{photo_wear, PhotoWear, PhotoWearParams};
+use crate::error::{Error, Result};
+use crate::geometry::Contour;
+use crate::io::{read_csv, read_toml, OutDir};
+use crate::photo::align::{self, AlignParams, Alignment, Exclusion};
+use crate::photo::{contour_from_photo, pixel_to_mm, scale_to_mm, ContourParams, PixelContour};
+use image::{GrayImage, Rgb, RgbImage};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Settings of the photo-pair chain.
+#[derive(Debug, Clone)]
+pub struct PairParams {
+    /// Alignment.
+    pub align: AlignParams,
+    /// Contour stage for the before photo.
+    pub contour_before: ContourParams,
+    /// Contour stage for the after photo.
+    pub contour_after: ContourParams,
+    /// Wear from the two contours.
+    pub wear: PhotoWearParams,
+    /// Measured block length that scales the before contour, mm.
+    pub length_mm: f64,
+}
+
+/// Wall time of the chain's parts, s.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct PairTiming {
+    pub contour_s: f64,
+    pub align_s: f64,
+    pub wear_s: f64,
+}
+
+/// Result of [`measure_pair`].
+#[derive(Debug, Clone)]
+pub struct PairResult {
+    pub alignment: Alignment,
+    /// Before contour, before photo px.
+    pub before_px: PixelContour,
+    /// After contour, after photo px.
+    pub after_px: PixelContour,
+    /// After contour mapped into the before photo, px.
+    pub after_in_before_px: PixelContour,
+    /// Both contours in the before photo's mm frame.
+    pub before_mm: Contour,
+    pub after_mm: Contour,
+    /// Scaling of the before photo.
+    pub px_per_mm: f64,
+    pub x0_px: f64,
+    pub top_y_px: f64,
+    /// Wear.
+    pub wear: PhotoWear,
+    /// Grey photos (for the debug image).
+    pub gray: [GrayImage; 2],
+    pub timing: PairTiming,
+}
+
+/// Block rectangle of a contour output, as an alignment exclusion.
+fn bbox_rect(b: [u32; 4]) -> [f64; 4] {
+    [b[0] as f64, b[1] as f64, b[2] as f64 + 1.0, b[3] as f64 + 1.0]
+}
+
+/// Align a photo pair with the block excluded; the block is found by the
+/// contour stage. Returns the alignment, the grey photos and the time of the
+/// alignment alone.
+pub fn align_pair(before: &RgbImage, after: &RgbImage, exclude: &Exclusion, params: &AlignParams) -> Result<(Alignment, [GrayImage; 2], f64)> {
+    let t0 = Instant::now();
+    let gb = align::to_gray(before);
+    let ga = align::to_gray(after);
+    let al = align::align(&gb, &ga, exclude, params)?;
+    Ok((al, [gb, ga], t0.elapsed().as_secs_f64()))
+}
+
+/// The photo-pair chain (Section 2.5.1 and 3.3.2): contour of each photo,
+/// alignment on the scene around the block, the after contour mapped into
+/// the before photo, both scaled with the before photo's scale and origin,
+/// and the wear between them.
+pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Result<PairResult> {
+    let t0 = Instant::now();
+    let cb = contour_from_photo(before, &p.contour_before)
+        .map_err(|e| Error::stage("before photo", e))?;
+    let ca = contour_from_photo(after, &p.contour_after)
+        .map_err(|e| Error::stage("after photo", e))?;
+    let contour_s = t0.elapsed().as_secs_f64();
+    let ex = Exclusion {
+        before: vec![bbox_rect(cb.block_mask_bbox)],
+        after: vec![bbox_rect(ca.block_mask_bbox)],
+    };
+    let (al, gray, align_s) = align_pair(before, after, &ex, &p.align)?;
+    let t1 = Instant::now();
+    let a2b = al.after_to_before();
+    let after_in_before = PixelContour::new(align::transform_points(&a2b, &ca.pixel.points));
+    let scaled = scale_to_mm(&cb.pixel, p.length_mm, Some(cb.top_y_px))?;
+    let before_mm = scaled.contour.clone();
+    let after_mm = pixel_to_mm(&after_in_before, scaled.px_per_mm, scaled.x0_px, scaled.top_y_px);
+    let wear = photo_wear(&before_mm, &after_mm, &p.wear)?;
+    Ok(PairResult {
+        alignment: al,
+        before_px: cb.pixel,
+        after_px: ca.pixel,
+        after_in_before_px: after_in_before,
+        before_mm,
+        after_mm,
+        px_per_mm: scaled.px_per_mm,
+        x0_px: scaled.x0_px,
+        top_y_px: scaled.top_y_px,
+        wear,
+        gray,
+        timing: PairTiming {
+            contour_s,
+            align_s,
+            wear_s: t1.elapsed().as_secs_f64(),
+        },
+    })
+}
+
+/// `test.toml` (FORMATS.md).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TestToml {
+    pressure_mpa: f64,
+    velocity_mm_s: f64,
+    runs: u32,
+    #[serde(default)]
+    photo: Option<PhotoHints>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhotoHints {
+    block_length_mm: Option<f64>,
+    top_y_px: Option<[f64; 2]>,
+    seed_px: Option<[f64; 2]>,
+}
+
+/// The keys of `campaign.toml` this command uses (others are ignored here).
+#[derive(Debug, Clone, Deserialize)]
+struct CampaignToml {
+    block: Option<CampaignBlock>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+struct CampaignBlock {
+    length_mm: Option<f64>,
+    width_mm: Option<f64>,
+    density_g_per_mm3: Option<f64>,
+}
+
+/// A test folder's inputs.
+#[derive(Debug, Clone)]
+pub struct TestInputs {
+    pub dir: PathBuf,
+    pub before: PathBuf,
+    pub after: PathBuf,
+    pub pressure_mpa: f64,
+    pub velocity_mm_s: f64,
+    pub runs: u32,
+    pub length_mm: f64,
+    pub width_mm: f64,
+    pub density_g_per_mm3: f64,
+    pub top_y_px: Option<[f64; 2]>,
+    pub seed_px: Option<[f64; 2]>,
+    /// Final weighed cumulative mass loss from `mass.csv`, mg.
+    pub weighed_mass_loss_mg: Option<f64>,
+    /// Where a value came from when it was not in the folder.
+    pub notes: Vec<String>,
+}
+
+fn photo_path(dir: &Path, stem: &str) -> Result<PathBuf> {
+    for ext in ["png", "jpg", "jpeg", "PNG", "JPG", "JPEG"] {
+        let p = dir.join(format!("{stem}.{ext}"));
+        if p.is_file() {
+            return Ok(p);
+        }
+    }
+    Err(Error::Config {
+        file: dir.join(format!("{stem}.png")),
+        reason: format!("missing: a test folder needs {stem}.png (or .jpg)"),
+    })
+}
+
+fn positive(file: &Path, key: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::Config {
+            file: file.to_path_buf(),
+            reason: format!("{key} = {v}: must be a positive number"),
+        })
+    }
+}
+
+/// Read a test folder (FORMATS.md): `test.toml`, the photos, `mass.csv` if
+/// present, and the block keys of `campaign.toml` two levels up if present
+/// (else the paper's block: 30 x 20 mm, 1.12e-3 g/mm^3, with a note).
+pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
+    let tt = dir.join("test.toml");
+    let t: TestToml = read_toml(&tt)?;
+    positive(&tt, "pressure_mpa", t.pressure_mpa)?;
+    positive(&tt, "velocity_mm_s", t.velocity_mm_s)?;
+    let hints = t.photo.unwrap_or_default();
+    let mut notes = Vec::new();
+    let camp_path = dir.parent().and_then(|p| p.parent()).map(|p| p.join("campaign.toml"));
+    let block = match camp_path.as_ref().filter(|p| p.is_file()) {
+        Some(p) => {
+            let c: CampaignToml = read_toml(p)?;
+            c.block
+        }
+        None => {
+            notes.push("no campaign.toml two levels up: block width and density are the paper's (20 mm, 1.12e-3 g/mm^3)".into());
+            None
+        }
+    };
+    let cfile = camp_path.clone().unwrap_or_else(|| dir.join("campaign.toml"));
+    let mut pick = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
+        match v {
+            Some(v) => positive(&cfile, key, v),
+            None => {
+                if block.is_some() {
+                    notes.push(format!("campaign.toml has no [block] {key}: using {default}"));
+                }
+                Ok(default)
+            }
+        }
+    };
+    let width = pick("width_mm", block.as_ref().and_then(|b| b.width_mm), 20.0)?;
+    let density = pick(
+        "density_g_per_mm3",
+        block.as_ref().and_then(|b| b.density_g_per_mm3),
+        1.12e-3,
+    )?;
+    let length = match (hints.block_length_mm, block.as_ref().and_then(|b| b.length_mm)) {
+        (Some(l), _) => positive(&tt, "photo.block_length_mm", l)?,
+        (None, Some(l)) => positive(&cfile, "block.length_mm", l)?,
+        (None, None) => {
+            notes.push("no block length in test.toml [photo] or campaign.toml: using the paper's 30 mm".into());
+            30.0
+        }
+    };
+    let mass = dir.join("mass.csv");
+    let weighed = if mass.is_file() {
+        let table = read_csv(&mass)?;
+        let col = table
+            .header
+            .iter()
+            .position(|h| h == "mass_loss_mg")
+            .ok_or_else(|| Error::Csv {
+                file: mass.clone(),
+                line: 1,
+                column: "mass_loss_mg".into(),
+                reason: "missing column".into(),
+            })?;
+        match table.rows.last() {
+            Some((line, row)) => {
+                let v: f64 = row
+                    .get(col)
+                    .and_then(|s| s.trim().parse().ok())
+                    .ok_or_else(|| Error::Csv {
+                        file: mass.clone(),
+                        line: *line,
+                        column: "mass_loss_mg".into(),
+                        reason: "not a number".into(),
+                    })?;
+                Some(v)
+            }
+            None => None,
+        }
+    } else {
+        None
+    };
+    Ok(TestInputs {
+        dir: dir.to_path_buf(),
+        before: photo_path(dir, "before")?,
+        after: photo_path(dir, "after")?,
+        pressure_mpa: t.pressure_mpa,
+        velocity_mm_s: t.velocity_mm_s,
+        runs: t.runs,
+        length_mm: length,
+        width_mm: width,
+        density_g_per_mm3: density,
+        top_y_px: hints.top_y_px,
+        seed_px: hints.seed_px,
+        weighed_mass_loss_mg: weighed,
+        notes,
+    })
+}
+
+/// Read a photo (PNG or JPEG) as RGB.
+pub fn read_photo(path: &Path) -> Result<RgbImage> {
+    let img = image::ImageReader::open(path)
+        .map_err(|e| Error::io(path, e))?
+        .with_guessed_format()
+        .map_err(|e| Error::io(path, e))?
+        .decode()
+        .map_err(|e| Error::Image {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+    Ok(img.to_rgb8())
+}
+
+/// Encode an RGB image as PNG with fast compression (outputs are large
+/// photos; the encoder's time counts in the `photos` command).
+pub fn png_bytes(img: &RgbImage) -> Result<Vec<u8>> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let mut bytes = Vec::new();
+    let enc = PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub);
+    img.write_with_encoder(enc)
+        .map_err(|e| Error::stage("png encoding", e))?;
+    Ok(bytes)
+}
+
+/// JSON of an alignment (`photos.json` key `alignment`, `alignment.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct AlignmentJson {
+    /// 3x3 row-major matrix mapping before-photo pixel (column, row) to
+    /// after-photo pixel.
+    pub before_to_after: [f64; 9],
+    pub scale: f64,
+    /// Rotation in the pixel frame (from the column axis towards the row
+    /// axis, i.e. clockwise on screen), degrees.
+    pub rotation_deg: f64,
+    pub tx_px: f64,
+    pub ty_px: f64,
+    pub inliers: usize,
+    /// RMS residual of the final fit's correspondences, px.
+    pub residual_px: f64,
+    pub matches: usize,
+    pub keypoints: [usize; 2],
+    pub refined_points: usize,
+    pub backend: &'static str,
+    pub wall_s: f64,
+}
+
+impl AlignmentJson {
+    pub fn new(al: &Alignment, wall_s: f64) -> Self {
+        let t = &al.before_to_after;
+        AlignmentJson {
+            before_to_after: t.matrix3(),
+            scale: t.scale(),
+            rotation_deg: t.rotation_deg(),
+            tx_px: t.m[0][2],
+            ty_px: t.m[1][2],
+            inliers: al.inliers,
+            residual_px: al.residual_px,
+            matches: al.matches,
+            keypoints: al.keypoints,
+            refined_points: al.refined,
+            backend: al.backend.name(),
+            wall_s,
+        }
+    }
+}
+
+/// CSV text of a contour, header `x_mm,y_mm`.
+pub fn contour_csv(c: &Contour) -> String {
+    let mut s = String::from("x_mm,y_mm\n");
+    for p in &c.points {
+        s.push_str(&format!("{:.6},{:.6}\n", p[0], p[1]));
+    }
+    s
+}
+
+/// CSV text of the wear profile, header `x_mm,wear_mm`.
+pub fn profile_csv(w: &PhotoWear) -> String {
+    let mut s = String::from("x_mm,wear_mm\n");
+    for (x, h) in w.profile.x_mm.iter().zip(&w.profile.wear_mm) {
+        s.push_str(&format!("{x:.6},{h:.6}\n"));
+    }
+    s
+}
+
+/// The before photo (downsampled to at most `max_width` px) with the before
+/// contour (green) and the aligned after contour (magenta).
+pub fn overlay_image(before: &RgbImage, before_px: &PixelContour, after_in_before_px: &PixelContour, max_width: u32) -> RgbImage {
+    use imageproc::drawing::draw_line_segment_mut;
+    let f = before.width().div_ceil(max_width.max(64)).max(1);
+    let mut img = if f > 1 {
+        image::imageops::thumbnail(before, before.width() / f, before.height() / f)
+    } else {
+        before.clone()
+    };
+    let sx = img.width() as f64 / before.width() as f64;
+    let sy = img.height() as f64 / before.height() as f64;
+    for (c, col) in [(before_px, Rgb([0, 230, 0])), (after_in_before_px, Rgb([255, 0, 255]))] {
+        let n = c.points.len();
+        for i in 0..n {
+            let p = c.points[i];
+            let q = c.points[(i + 1) % n];
+            let a = (((p[0] + 0.5) * sx - 0.5) as f32, ((p[1] + 0.5) * sy - 0.5) as f32);
+            let b = (((q[0] + 0.5) * sx - 0.5) as f32, ((q[1] + 0.5) * sy - 0.5) as f32);
+            draw_line_segment_mut(&mut img, a, b, col);
+        }
+    }
+    img
+}
+
+/// `photos.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PhotosJson {
+    /// Photo-derived mass loss (Section 3.3.2), mg.
+    pub mass_loss_mg: f64,
+    /// Signed worn area of the bottom band, mm^2.
+    pub area_mm2: f64,
+    /// Parts of the symmetric difference: removed and added material, mm^2.
+    pub worn_area_mm2: f64,
+    pub added_area_mm2: f64,
+    pub alignment: AlignmentJson,
+    pub px_per_mm: f64,
+    pub block_length_mm: f64,
+    pub width_mm: f64,
+    pub density_g_per_mm3: f64,
+    pub pressure_mpa: f64,
+    pub velocity_mm_s: f64,
+    pub runs: u32,
+    /// Final weighed cumulative mass loss of `mass.csv`, mg, if present.
+    pub weighed_mass_loss_mg: Option<f64>,
+    /// (photo - weighed) / weighed, %.
+    pub photo_vs_weighed_percent: Option<f64>,
+    pub timing: PairTiming,
+    pub notes: Vec<String>,
+}
+
+/// Settings of the commands.
+#[derive(Debug, Clone, Default)]
+pub struct CommandParams {
+    pub align: AlignParams,
+    pub contour: ContourParams,
+    pub wear: PhotoWearParams,
+}
+
+/// `treadwear photos TESTDIR --out DIR`: writes `photos.json`,
+/// `before_contour.csv`, `after_contour.csv` (both in the before photo's mm
+/// frame), `wear_profile.csv`, `matches.png` (Fig. 10), `overlay.png` and
+/// `after_warped.png` (the after photo in the before frame).
+pub fn photos_command(dir: &Path, out: &Path, params: &CommandParams) -> Result<PhotosJson> {
+    let t = read_test_folder(dir)?;
+    let before = read_photo(&t.before)?;
+    let after = read_photo(&t.after)?;
+    let mut cb = params.contour.clone();
+    let mut ca = params.contour.clone();
+    if let Some(ty) = t.top_y_px {
+        cb.top_y_px = Some(ty[0]);
+        ca.top_y_px = Some(ty[1]);
+    }
+    if let Some(s) = t.seed_px {
+        cb.seed_px = Some(s);
+        ca.seed_px = Some(s);
+    }
+    let wear = PhotoWearParams {
+        width_mm: t.width_mm,
+        density_g_per_mm3: t.density_g_per_mm3,
+        ..params.wear.clone()
+    };
+    let pp = PairParams {
+        align: params.align.clone(),
+        contour_before: cb,
+        contour_after: ca,
+        wear,
+        length_mm: t.length_mm,
+    };
+    let r = measure_pair(&before, &after, &pp)?;
+    let o = OutDir::new(out)?;
+    o.write("before_contour.csv", contour_csv(&r.before_mm))?;
+    o.write("after_contour.csv", contour_csv(&r.after_mm))?;
+    o.write("wear_profile.csv", profile_csv(&r.wear))?;
+    o.write("matches.png", png_bytes(&align::match_image(&r.gray[0], &r.gray[1], &r.alignment, 2400))?)?;
+    o.write("overlay.png", png_bytes(&overlay_image(&before, &r.before_px, &r.after_in_before_px, 2000))?)?;
+    let warped = align::warp_rgb(&after, &r.alignment.before_to_after, before.width(), before.height());
+    o.write("after_warped.png", png_bytes(&warped)?)?;
+    let json = PhotosJson {
+        mass_loss_mg: r.wear.mass_loss_mg,
+        area_mm2: r.wear.area_mm2,
+        worn_area_mm2: r.wear.worn_area_mm2,
+        added_area_mm2: r.wear.added_area_mm2,
+        alignment: AlignmentJson::new(&r.alignment, r.timing.align_s),
+        px_per_mm: r.px_per_mm,
+        block_length_mm: t.length_mm,
+        width_mm: t.width_mm,
+        density_g_per_mm3: t.density_g_per_mm3,
+        pressure_mpa: t.pressure_mpa,
+        velocity_mm_s: t.velocity_mm_s,
+        runs: t.runs,
+        weighed_mass_loss_mg: t.weighed_mass_loss_mg,
+        photo_vs_weighed_percent: t
+            .weighed_mass_loss_mg
+            .filter(|w| *w > 0.0)
+            .map(|w| 100.0 * (r.wear.mass_loss_mg - w) / w),
+        timing: r.timing,
+        notes: t.notes.clone(),
+    };
+    o.write_json("photos.json", &json)?;
+    o.commit()?;
+    Ok(json)
+}
+
+/// `treadwear align BEFORE AFTER --out DIR`: writes `alignment.json`,
+/// `after_warped.png` and `matches.png`. The block is excluded where the
+/// contour stage finds it; if it finds none, the whole photo is used (noted
+/// in `alignment.json`).
+pub fn align_command(before_path: &Path, after_path: &Path, out: &Path, params: &CommandParams) -> Result<AlignmentJson> {
+    let before = read_photo(before_path)?;
+    let after = read_photo(after_path)?;
+    let mut notes = Vec::new();
+    let mut ex = Exclusion::default();
+    for (img, list, name) in [(&before, &mut ex.before, "before"), (&after, &mut ex.after, "after")] {
+        match contour_from_photo(img, &params.contour) {
+            Ok(c) => list.push(bbox_rect(c.block_mask_bbox)),
+            Err(e) => notes.push(format!("{name}: no block found ({e}); keypoints of the whole photo are used")),
+        }
+    }
+    let (al, gray, wall) = align_pair(&before, &after, &ex, &params.align)?;
+    let o = OutDir::new(out)?;
+    let warped = align::warp_rgb(&after, &al.before_to_after, before.width(), before.height());
+    o.write("after_warped.png", png_bytes(&warped)?)?;
+    o.write("matches.png", png_bytes(&align::match_image(&gray[0], &gray[1], &al, 2400))?)?;
+    let json = AlignmentJson::new(&al, wall);
+    #[derive(Serialize)]
+    struct WithNotes<'a> {
+        #[serde(flatten)]
+        alignment: &'a AlignmentJson,
+        notes: Vec<String>,
+    }
+    o.write_json(
+        "alignment.json",
+        &WithNotes {
+            alignment: &json,
+            notes,
+        },
+    )?;
+    o.commit()?;
+    Ok(json)
+}
