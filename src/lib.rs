@@ -10,6 +10,7 @@
 //! sliding direction; closed contours and element nodes are counter-clockwise;
 //! units are mm, N, s, MPa (N/mm^2), g.
 
+pub mod config;
 pub mod error;
 pub mod io;
 

@@ -17,6 +17,7 @@ fn step(name: &str, duration: f64, vertical: Vertical) -> Step {
         v0_mm_s: 0.0,
         a_mm_s2: 0.0,
         mu: (0.0, 0.0),
+        mu_ramp_s: 0.0,
         first_increment: 0.25,
     }
 }

@@ -37,9 +37,12 @@ pub enum FrictionLaw {
     Tanh { eps_mm_s: f64 },
 }
 
+/// Default: bilinear with g_crit = 0.05 mm (the paper gives no value; 0.05 mm
+/// is 4 % of the 25 x 9 mesh's element length and makes the stick-slip
+/// transitions resolvable with few cut-backs; steady sliding is independent of it).
 impl Default for FrictionLaw {
     fn default() -> Self {
-        FrictionLaw::Bilinear { g_crit_mm: 1e-2 }
+        FrictionLaw::Bilinear { g_crit_mm: 5e-2 }
     }
 }
 

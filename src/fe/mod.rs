@@ -11,6 +11,7 @@
 pub mod assembly;
 pub mod contact;
 pub mod element;
+pub mod output;
 pub mod solver;
 pub mod state;
 pub mod steps;

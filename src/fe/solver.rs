@@ -79,7 +79,8 @@ pub struct Params {
     pub tol_residual: f64,
     /// Increment growth factor after an easy increment.
     pub growth: f64,
-    /// Increments converging within this many iterations count as easy.
+    /// Increments whose Newton solves (each augmentation) converge within
+    /// this many iterations count as easy and let the next one grow.
     pub easy_iterations: usize,
     /// Cut-back factor.
     pub cutback: f64,
@@ -96,7 +97,7 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            penalty_mpa_per_mm: 1.0e3,
+            penalty_mpa_per_mm: 1.0e4,
             gap_tol_mm: 1.0e-4,
             friction: FrictionLaw::default(),
             max_newton: 16,
@@ -225,6 +226,7 @@ struct Increment {
     state: State,
     record: IncrementRecord,
     pressure: Vec<f64>,
+    max_solve_iterations: usize,
 }
 
 /// Per-candidate geometry.
@@ -257,6 +259,7 @@ const NONE: usize = usize::MAX;
 impl<'a> Solver<'a> {
     /// Set up equation numbers, the sparsity pattern and the symbolic LU.
     pub fn new(model: &'a Model<'a>, params: Params) -> Result<Self, FeError> {
+        faer::set_global_parallelism(faer::Par::Seq);
         let mesh = model.mesh;
         let nn = mesh.nodes.len();
         if model.candidates.is_empty() {
@@ -621,6 +624,7 @@ impl<'a> Solver<'a> {
             .map(|c| (c.lambda, c.lambda_mount))
             .collect();
         let mut iterations = 0;
+        let mut max_solve_iterations = 0;
         let mut augmentations = 0;
         let mut trial_values = values.clone();
         let mut trial_res = res.clone();
@@ -648,6 +652,13 @@ impl<'a> Solver<'a> {
                 return Err(Attempt::Inverted { element, det_f });
             }
             let mut rnorm = norm_inf(&res);
+            if std::env::var_os("TREADWEAR_FE_TRACE").is_some() {
+                let imax = (0..res.len())
+                    .max_by(|&a, &b| res[a].abs().partial_cmp(&res[b].abs()).unwrap())
+                    .unwrap();
+                let dof = self.eq.iter().position(|e| *e == Some(imax));
+                eprintln!("  t={:.6e} dt={dt:.3e} aug={augmentations} it=0 |R|={rnorm:.3e} at eq {imax} dof {dof:?} mu={mu}", base.time_s + dt);
+            }
             let mut it = 0;
             while rnorm > self.tolerance(load, &fint) {
                 if it >= self.params.max_newton {
@@ -745,23 +756,26 @@ impl<'a> Solver<'a> {
                     });
                 }
                 rnorm = rn;
+                if std::env::var_os("TREADWEAR_FE_TRACE").is_some() {
+                    eprintln!("  t={:.6e} dt={dt:.3e} aug={augmentations} it={it} alpha={alpha} |R|={rn:.3e} tol={:.3e} ys={ys:.6}", base.time_s + dt, self.tolerance(load, &fint));
+                }
             }
+            max_solve_iterations = max_solve_iterations.max(it);
             // Uzawa check
             let mut pen: f64 = 0.0;
             let mut new_lambda = lambda.clone();
             for (i, c) in self.cands.iter().enumerate() {
                 let nd = c.node;
                 let y = mesh.nodes[nd][1] + u[2 * nd + 1];
+                // KKT residual of the augmented Lagrangian: |Λ_new − Λ| / k is
+                // the penetration of a pressed node and the opening of a node
+                // that still carries multiplier force.
                 let nforce = (lambda[i].0 - c.k * (y - ys)).max(0.0);
-                if nforce > 0.0 {
-                    pen = pen.max(ys - y);
-                }
+                pen = pen.max((nforce - lambda[i].0).abs() / c.k);
                 new_lambda[i].0 = nforce;
                 if let Some(ym) = self.model.mount_y {
                     let (m, _) = mount(y, ym, lambda[i].1, c.k);
-                    if m > 0.0 {
-                        pen = pen.max(y - ym);
-                    }
+                    pen = pen.max((m - lambda[i].1).abs() / c.k);
                     new_lambda[i].1 = m;
                 }
             }
@@ -897,6 +911,7 @@ impl<'a> Solver<'a> {
             state,
             record,
             pressure,
+            max_solve_iterations,
         })
     }
 
@@ -978,7 +993,7 @@ impl<'a> Solver<'a> {
                     Ok(inc) => {
                         tau += dt;
                         increments += 1;
-                        let easy = inc.record.newton_iterations <= self.params.easy_iterations;
+                        let easy = inc.max_solve_iterations <= self.params.easy_iterations;
                         f_current = inc.record.normal_force_n;
                         ft_end = inc.record.tangential_force_n;
                         state = inc.state;

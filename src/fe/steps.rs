@@ -15,6 +15,11 @@
 //!   from then on the surface's height is an unknown with ΣN = F as its
 //!   equation (load control), held in Steps 3-5.
 //! * Steps 1-2 are frictionless (μ = 0, the ramp of Step 3 starts at 0).
+//! * The change from μ_alu to μ_sp at the start of Step 5, instantaneous in
+//!   Table 4, is spread linearly over the first `mu_transition_mm` of sliding
+//!   (default 1 mm, 0.5 % of the abrasive track; the block itself needs its
+//!   whole length to move onto the sand paper). A jump would be a finite load
+//!   step that no cut-back can resolve; the steady state is unaffected.
 
 /// Vertical control of the counter surface.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -40,8 +45,10 @@ pub struct Step {
     pub v0_mm_s: f64,
     /// Counter-surface acceleration (mm/s², x).
     pub a_mm_s2: f64,
-    /// Friction coefficient at step start and end (linear in between).
+    /// Friction coefficient at step start and after `mu_ramp_s` (linear in between).
     pub mu: (f64, f64),
+    /// Time over which μ goes from `mu.0` to `mu.1` (s).
+    pub mu_ramp_s: f64,
     /// First increment as a fraction of the duration.
     pub first_increment: f64,
 }
@@ -53,8 +60,8 @@ impl Step {
     }
     /// Friction coefficient at τ.
     pub fn mu_at(&self, tau: f64) -> f64 {
-        let r = if self.duration_s > 0.0 {
-            (tau / self.duration_s).clamp(0.0, 1.0)
+        let r = if self.mu_ramp_s > 0.0 {
+            (tau / self.mu_ramp_s).clamp(0.0, 1.0)
         } else {
             1.0
         };
@@ -87,6 +94,8 @@ pub struct TestProgram {
     pub aluminium_track_mm: f64,
     /// Abrasive track L_sp (mm).
     pub abrasive_track_mm: f64,
+    /// Sliding distance over which μ changes from μ_alu to μ_sp (mm).
+    pub mu_transition_mm: f64,
 }
 
 /// Names of the five steps (Table 4), in order.
@@ -118,6 +127,7 @@ impl TestProgram {
                 v0_mm_s: 0.0,
                 a_mm_s2: 0.0,
                 mu: (0.0, 0.0),
+                mu_ramp_s: 0.0,
                 first_increment: 0.1,
             },
             Step {
@@ -127,6 +137,7 @@ impl TestProgram {
                 v0_mm_s: 0.0,
                 a_mm_s2: 0.0,
                 mu: (0.0, 0.0),
+                mu_ramp_s: 0.0,
                 first_increment: 0.1,
             },
             Step {
@@ -136,6 +147,7 @@ impl TestProgram {
                 v0_mm_s: 0.0,
                 a_mm_s2: -a,
                 mu: (0.0, self.mu_alu),
+                mu_ramp_s: t_ramp,
                 first_increment: 0.1,
             },
         ];
@@ -147,6 +159,7 @@ impl TestProgram {
                 v0_mm_s: -v,
                 a_mm_s2: 0.0,
                 mu: (self.mu_alu, self.mu_alu),
+                mu_ramp_s: 0.0,
                 first_increment: 0.05,
             });
         }
@@ -156,8 +169,9 @@ impl TestProgram {
             vertical: Vertical::Force { n: f },
             v0_mm_s: -v,
             a_mm_s2: 0.0,
-            mu: (self.mu_sp, self.mu_sp),
-            first_increment: 0.02,
+            mu: (self.mu_alu, self.mu_sp),
+            mu_ramp_s: self.mu_transition_mm.max(0.0) / v,
+            first_increment: 0.002,
         });
         s
     }
@@ -181,6 +195,7 @@ mod tests {
             mu_sp: 1.0,
             aluminium_track_mm: 100.0,
             abrasive_track_mm: 200.0,
+            mu_transition_mm: 1.0,
         };
         let s = p.steps();
         assert_eq!(s.len(), 5);

@@ -1,0 +1,251 @@
+//! `simulate`: campaign + mesh + condition -> the five steps of Table 4 ->
+//! `result.json`, `contact.csv`, `increments.csv`, `frames/*.vtu` + `frames.pvd`.
+//!
+//! A run that stops early (diverged increment, inverted element) still writes
+//! everything up to the last converged increment, with `"status": "failed"`
+//! and the error in `result.json`, and then returns the error (exit code 2).
+
+use crate::config::Campaign;
+use crate::error::{Error, Result};
+use crate::fe::{
+    output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
+};
+use crate::io::OutDir;
+use crate::material::{Material, MaterialFile};
+use crate::mesh::QuadMesh;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Inputs of one simulation run.
+#[derive(Debug, Clone)]
+pub struct SimulateRequest {
+    /// The block mesh.
+    pub mesh: QuadMesh,
+    /// Where the mesh came from (for the report).
+    pub mesh_source: String,
+    /// Campaign folder (rig, material, friction table).
+    pub campaign: Option<PathBuf>,
+    /// Material file overriding the campaign's.
+    pub material: Option<PathBuf>,
+    /// Nominal pressure (MPa).
+    pub pressure_mpa: f64,
+    /// Sliding velocity (mm/s).
+    pub velocity_mm_s: f64,
+    /// μ_sp override.
+    pub mu: Option<f64>,
+    /// Steps to run (names of Table 4; the run stops after the last one listed).
+    pub steps: Option<Vec<String>>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Write `.vtu` frames.
+    pub frames: bool,
+    /// Friction regularisation.
+    pub friction: FrictionLaw,
+}
+
+/// `result.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulateResult {
+    /// "completed" or "failed".
+    pub status: String,
+    /// The error, if failed.
+    pub error: Option<String>,
+    /// Mesh source.
+    pub mesh: String,
+    /// Elements / nodes / equations.
+    pub elements: usize,
+    /// Nodes.
+    pub nodes: usize,
+    /// Equations (free dofs + counter-surface height).
+    pub equations: usize,
+    /// Condition.
+    pub pressure_mpa: f64,
+    /// Condition.
+    pub velocity_mm_s: f64,
+    /// μ on sand paper used.
+    pub mu_sp: f64,
+    /// Where μ_sp came from (interpolation note, override).
+    pub mu_sp_source: String,
+    /// μ on aluminium.
+    pub mu_aluminium: f64,
+    /// Loaded length A (mm): forces are per mm of block width.
+    pub area_mm: f64,
+    /// Bottom centre node used for compression and centre pressure.
+    pub centre_node: usize,
+    /// Step summaries.
+    pub steps: Vec<StepSummary>,
+    /// Total wall time (s).
+    pub wall_s: f64,
+    /// The program (Table 4 inputs).
+    pub program: TestProgram,
+}
+
+/// Read a block mesh file (Abaqus `.inp`).
+pub fn read_mesh(path: &std::path::Path) -> Result<(QuadMesh, String)> {
+    Err(Error::Argument {
+        name: "--mesh".into(),
+        value: path.display().to_string(),
+        reason:
+            "reading .inp meshes needs the mesh reader (mesh::read_inp); use --block LxH meanwhile"
+                .into(),
+    })
+}
+
+/// Build the test program and material from the request (no files written).
+pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>, String)> {
+    if !(req.pressure_mpa > 0.0 && req.pressure_mpa.is_finite()) {
+        return Err(Error::Argument {
+            name: "--pressure".into(),
+            value: req.pressure_mpa.to_string(),
+            reason: "must be a positive pressure in MPa".into(),
+        });
+    }
+    if !(req.velocity_mm_s > 0.0 && req.velocity_mm_s.is_finite()) {
+        return Err(Error::Argument {
+            name: "--velocity".into(),
+            value: req.velocity_mm_s.to_string(),
+            reason: "must be a positive velocity in mm/s".into(),
+        });
+    }
+    let campaign = req.campaign.as_deref().map(Campaign::read).transpose()?;
+    let material_file = match (&req.material, &campaign) {
+        (Some(p), _) => MaterialFile::read(p)?,
+        (None, Some(c)) => c.material.clone(),
+        (None, None) => MaterialFile::paper(),
+    };
+    let (mu_sp, source) = match (req.mu, &campaign) {
+        (Some(m), _) => {
+            if !(m >= 0.0 && m.is_finite()) {
+                return Err(Error::Argument {
+                    name: "--mu".into(),
+                    value: m.to_string(),
+                    reason: "must be a non-negative friction coefficient".into(),
+                });
+            }
+            (m, "--mu override".to_string())
+        }
+        (None, Some(c)) => {
+            let i = c.friction.mu_sp(req.pressure_mpa, req.velocity_mm_s)?;
+            let src = format!(
+                "interpolated in {} (bilinear in p and ln v){}",
+                c.friction.file.display(),
+                i.note.map(|n| format!("; {n}")).unwrap_or_default()
+            );
+            (i.mu, src)
+        }
+        (None, None) => {
+            return Err(Error::Argument {
+                name: "--campaign".into(),
+                value: String::new(),
+                reason: "give --campaign DIR (friction.csv) or --mu F for the sand-paper friction"
+                    .into(),
+            })
+        }
+    };
+    let rig = campaign.as_ref().map(|c| c.rig.clone());
+    let program = TestProgram {
+        pressure_mpa: req.pressure_mpa,
+        velocity_mm_s: req.velocity_mm_s,
+        area_mm: 0.0,
+        lift_mm: 1.0,
+        contact_dt_s: 1e-2,
+        loading_dt_s: 1.0,
+        acceleration_mm_s2: rig
+            .as_ref()
+            .map(|r| r.acceleration_mm_s2)
+            .unwrap_or(49050.0),
+        mu_alu: rig.as_ref().map(|r| r.mu_aluminium).unwrap_or(0.35),
+        mu_sp,
+        aluminium_track_mm: rig.as_ref().map(|r| r.aluminium_track_mm).unwrap_or(100.0),
+        abrasive_track_mm: rig.as_ref().map(|r| r.abrasive_track_mm).unwrap_or(200.0),
+        mu_transition_mm: 1.0,
+    };
+    Ok((program, material_file.build(), source))
+}
+
+/// Run the simulation and write the outputs; returns the result (also on
+/// failure, after writing the partial outputs, as `Err`).
+pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
+    let (mut program, material, source) = prepare(req)?;
+    let model = Model::block(&req.mesh, material.as_ref())?;
+    program.area_mm = model.top_length();
+    let mut steps = program.steps();
+    if let Some(names) = &req.steps {
+        let mut last = 0;
+        for n in names {
+            match steps.iter().position(|s| &s.name == n) {
+                Some(i) => last = last.max(i),
+                None => {
+                    return Err(Error::Argument {
+                        name: "--steps".into(),
+                        value: n.clone(),
+                        reason: format!(
+                            "unknown step (expected names from: {})",
+                            STEP_NAMES.join(",")
+                        ),
+                    })
+                }
+            }
+        }
+        steps.truncate(last + 1);
+    }
+    let params = Params {
+        friction: req.friction,
+        keep_frames: req.frames,
+        ..Params::default()
+    };
+    let solver = Solver::new(&model, params)?;
+    let t0 = std::time::Instant::now();
+    let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
+    let wall = t0.elapsed().as_secs_f64();
+    let result = SimulateResult {
+        status: if sim.failure.is_some() {
+            "failed"
+        } else {
+            "completed"
+        }
+        .into(),
+        error: sim.failure.as_ref().map(|e| e.to_string()),
+        mesh: req.mesh_source.clone(),
+        elements: req.mesh.elements.len(),
+        nodes: req.mesh.nodes.len(),
+        equations: solver.n_equations(),
+        pressure_mpa: req.pressure_mpa,
+        velocity_mm_s: req.velocity_mm_s,
+        mu_sp: program.mu_sp,
+        mu_sp_source: source,
+        mu_aluminium: program.mu_alu,
+        area_mm: program.area_mm,
+        centre_node: sim.centre_node,
+        steps: sim.steps.clone(),
+        wall_s: wall,
+        program,
+    };
+    write_outputs(req, &sim, &result)?;
+    match &sim.failure {
+        Some(e) => Err(Error::stage(
+            format!(
+                "simulate (partial results up to the last converged increment in {})",
+                req.out.display()
+            ),
+            e,
+        )),
+        None => Ok(result),
+    }
+}
+
+fn write_outputs(req: &SimulateRequest, sim: &Simulation, result: &SimulateResult) -> Result<()> {
+    let out = OutDir::new(&req.out)?;
+    out.write_json("result.json", result)?;
+    out.write("contact.csv", output::contact_csv(&sim.history))?;
+    out.write("increments.csv", output::increments_csv(&sim.history))?;
+    if req.frames {
+        let name = |i: usize| format!("frames/frame_{i:04}.vtu");
+        for (i, f) in sim.frames.iter().enumerate() {
+            out.write(&name(i), output::frame_vtu(&req.mesh, f))?;
+        }
+        out.write("frames.pvd", output::pvd(&sim.frames, name))?;
+    }
+    out.commit()?;
+    Ok(())
+}
