@@ -42,22 +42,27 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// One line per case: image size, truth area and weighed mass loss, and the
+/// time `render_pair` took (wall and CPU of the rendering thread).
 fn print_reports(reports: &[samples::CaseReport]) {
     println!(
-        "{:<18} {:>11} {:>6} {:>7} {:>9} {:>9} {:>9}",
-        "case", "size px", "MP", "px/mm", "area mm2", "mass mg", "render s"
+        "{:<18} {:>11} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9}",
+        "case", "size px", "MP", "px/mm", "area mm2", "mass mg", "wall s", "cpu s"
     );
     for r in reports {
         let [w, h] = r.image_size_px;
         println!(
-            "{:<18} {:>11} {:>6.2} {:>7.1} {:>9.4} {:>9.2} {:>9.2}",
+            "{:<18} {:>11} {:>6.2} {:>7.1} {:>9.4} {:>9.2} {:>9.2} {:>9}",
             r.folder,
             format!("{w}x{h}"),
             (w as f64 * h as f64) / 1e6,
             r.truth.px_per_mm,
             r.truth.area_between_mm2,
             r.truth.mass_loss_weighed_mg,
-            r.render_s
+            r.render_s,
+            r.render_cpu_s
+                .map(|c| format!("{c:.2}"))
+                .unwrap_or_else(|| "-".into())
         );
     }
 }

@@ -17,6 +17,9 @@ pub struct CaseReport {
     pub image_size_px: [u32; 2],
     /// Wall time of `render_pair`, s.
     pub render_s: f64,
+    /// CPU time of the rendering thread, s (Linux; None elsewhere). On a
+    /// shared machine this is the figure to compare.
+    pub render_cpu_s: Option<f64>,
     /// The truth.
     pub truth: Truth,
 }
@@ -111,11 +114,25 @@ pub fn test_folder_files(
     Ok(())
 }
 
-/// Render one case and time it.
-pub fn render_timed(spec: &CaseSpec) -> Result<(SynthPair, f64)> {
+/// On-CPU time of the calling thread, s, from `/proc/thread-self/schedstat`
+/// (Linux; None elsewhere).
+pub fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// Render one case and time it: (pair, wall s, CPU s).
+pub fn render_timed(spec: &CaseSpec) -> Result<(SynthPair, f64, Option<f64>)> {
+    let c0 = thread_cpu_s();
     let t0 = Instant::now();
     let pair = render_pair(spec)?;
-    Ok((pair, t0.elapsed().as_secs_f64()))
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = match (c0, thread_cpu_s()) {
+        (Some(a), Some(b)) => Some(b - a),
+        _ => None,
+    };
+    Ok((pair, wall, cpu))
 }
 
 /// The benchmark cases selected by name (all if `names` is empty); an
@@ -158,7 +175,7 @@ pub fn write_bench_cases(out: &Path, cases: &[CaseSpec]) -> Result<Vec<CaseRepor
     };
     let mut reports = Vec::new();
     for spec in cases {
-        let (pair, render_s) = render_timed(spec)?;
+        let (pair, render_s, render_cpu_s) = render_timed(spec)?;
         let mut files = Files::default();
         test_folder_files(&mut files, &spec.name, &pair, &cond)?;
         files.write(&dir, false)?;
@@ -166,6 +183,7 @@ pub fn write_bench_cases(out: &Path, cases: &[CaseSpec]) -> Result<Vec<CaseRepor
             folder: spec.name.clone(),
             image_size_px: spec.image_size(),
             render_s,
+            render_cpu_s,
             truth: pair.truth,
         });
     }
@@ -210,7 +228,7 @@ pub fn campaign_files(c: &CampaignSpec) -> Result<(Files, Vec<CaseReport>)> {
     let mut reports = Vec::new();
     for t in &c.tests {
         let case = campaign::test_case(c, t)?;
-        let (pair, render_s) = render_timed(&case)?;
+        let (pair, render_s, render_cpu_s) = render_timed(&case)?;
         let rel = format!("tests/{}", t.name);
         let cond = TestConditions {
             pressure_mpa: t.pressure_mpa,
@@ -226,6 +244,7 @@ pub fn campaign_files(c: &CampaignSpec) -> Result<(Files, Vec<CaseReport>)> {
             folder: rel,
             image_size_px: case.image_size(),
             render_s,
+            render_cpu_s,
             truth: pair.truth,
         });
     }

@@ -146,8 +146,10 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
 }
 
 /// Soft shadow factor on the board under the block's bottom: the lamp is
-/// above and in front, so the block throws a band that fades over ~1 mm
-/// below its bottom and ~0.7 mm beyond its ends.
+/// above and in front, so the block throws a dark band (75 % darker at the
+/// bottom edge) that fades over ~1.5 mm below its bottom and ~0.8 mm beyond
+/// its ends. It makes the board next to the contact edge almost as dark as
+/// the rubber, which defeats a global threshold.
 #[inline]
 fn shadow_factor(bottom: &(Bottom, f64), len: f64, x: f64, y: f64) -> f32 {
     if !(-3.0..=len + 3.0).contains(&x) || y > 0.0 {
@@ -158,8 +160,8 @@ fn shadow_factor(bottom: &(Bottom, f64), len: f64, x: f64, y: f64) -> f32 {
     let yb = b.y(xc - shift);
     let dy = (yb - y).max(0.0);
     let out = (x - xc).abs();
-    let taper = (-(out / 0.7).powi(2)).exp();
-    1.0 - (0.6 * (-dy / 1.0).exp() * taper) as f32
+    let taper = (-(out / 0.8).powi(2)).exp();
+    1.0 - (0.75 * (-dy / 1.5).exp() * taper) as f32
 }
 
 fn render_photo(
