@@ -14,6 +14,7 @@ pub mod config;
 pub mod error;
 pub mod io;
 
+pub mod compare;
 pub mod fe;
 pub mod geometry;
 pub mod identify;

@@ -60,7 +60,14 @@ fn unworn_25x9_block_completes_five_steps_with_side_contact() {
     assert_eq!(sim.steps.len(), 5);
     assert!(sim.steps.iter().all(|s| s.completed));
     let m = mesh();
-    let side: Vec<usize> = m.node_set("trailing").unwrap().iter().chain(m.node_set("leading").unwrap()).copied().filter(|n| !m.node_set("bottom").unwrap().contains(n)).collect();
+    let side: Vec<usize> = m
+        .node_set("trailing")
+        .unwrap()
+        .iter()
+        .chain(m.node_set("leading").unwrap())
+        .copied()
+        .filter(|n| !m.node_set("bottom").unwrap().contains(n))
+        .collect();
     let last = sim.history.increments.last().unwrap();
     let side_contact: Vec<(usize, f64)> = last
         .nodes
@@ -70,7 +77,10 @@ fn unworn_25x9_block_completes_five_steps_with_side_contact() {
         .collect();
     println!("side nodes in contact at the end: {side_contact:?}");
     for s in &sim.steps {
-        println!("{:<22} increments {:>4} Newton {:>5} F_N {:.4} F_T {:.4}", s.name, s.increments, s.newton_iterations, s.normal_force_n, s.tangential_force_n);
+        println!(
+            "{:<22} increments {:>4} Newton {:>5} F_N {:.4} F_T {:.4}",
+            s.name, s.increments, s.newton_iterations, s.normal_force_n, s.tangential_force_n
+        );
     }
     assert!(!side_contact.is_empty(), "no side node came into contact");
 }
@@ -84,7 +94,12 @@ fn steady_sliding_friction_force_equals_mu_times_normal_force() {
     assert!(sim.failure.is_none(), "{:?}", sim.failure);
     let t_end = sim.state.time_s;
     let t_sp = 200.0 / 100.0;
-    let last: Vec<_> = sim.history.increments.iter().filter(|i| i.step == 4 && i.time_s >= t_end - 0.1 * t_sp).collect();
+    let last: Vec<_> = sim
+        .history
+        .increments
+        .iter()
+        .filter(|i| i.step == 4 && i.time_s >= t_end - 0.1 * t_sp)
+        .collect();
     assert!(!last.is_empty());
     for inc in last {
         println!("t = {:.4}: F_T/F_N = {:.6}", inc.time_s, inc.effective_mu);
@@ -103,17 +118,25 @@ fn frictional_dissipation_equals_work_of_friction_force_in_steady_sliding() {
     assert!(sim.failure.is_none(), "{:?}", sim.failure);
     let incs = &sim.history.increments;
     let t_end = sim.state.time_s;
-    let start = incs.iter().position(|i| i.step == 4 && i.time_s >= t_end - 1.0).unwrap();
+    let start = incs
+        .iter()
+        .position(|i| i.step == 4 && i.time_s >= t_end - 1.0)
+        .unwrap();
     let mut d_nodes = 0.0;
     let mut w = 0.0;
     for k in start.max(1)..incs.len() {
         let (a, b) = (&incs[k - 1], &incs[k]);
         w += 0.5 * (a.tangential_force_n + b.tangential_force_n) * (b.xs_mm - a.xs_mm).abs();
         for (na, nb) in a.nodes.iter().zip(&b.nodes) {
-            d_nodes += 0.5 * (na.tangential_force_n.abs() + nb.tangential_force_n.abs()) * nb.slip_increment_mm.abs();
+            d_nodes += 0.5
+                * (na.tangential_force_n.abs() + nb.tangential_force_n.abs())
+                * nb.slip_increment_mm.abs();
         }
     }
-    println!("Eq. 47 dissipation {d_nodes:.4} N mm/mm, friction work {w:.4} N mm/mm over {} increments", incs.len() - start);
+    println!(
+        "Eq. 47 dissipation {d_nodes:.4} N mm/mm, friction work {w:.4} N mm/mm over {} increments",
+        incs.len() - start
+    );
     assert!(w > 0.0);
     assert!((d_nodes - w).abs() < 5e-3 * w, "{d_nodes} vs {w}");
 }
