@@ -11,13 +11,28 @@ fn parse(text: &str) -> Result<MaterialFile, String> {
 const FLAT: &str = "density_g_per_mm3 = 1.12e-3\n[yeoh]\nc10 = 0.57935\nc20 = -0.04953\nc30 = 0.02483\npoisson = 0.49\n";
 
 #[test]
-fn paper_parameters_file_reads_as_the_paper_material() {
-    let m = MaterialFile::read(Path::new("/work/shared/paper/parameters.toml"))
-        .or_else(|_| MaterialFile::read(Path::new("../shared/paper/parameters.toml")));
-    let Ok(m) = m else { return }; // the shared brief is not part of a clean clone
+fn sample_material_file_reads_as_the_paper_material() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/lab-a/material.toml");
+    let m = MaterialFile::read(&path).unwrap();
     assert_eq!(m.yeoh, YeohParams::default());
     assert_eq!(m.maxwell, Some(Prony::paper()));
     assert_eq!(m.density_g_per_mm3, Some(1.12e-3));
+    assert_eq!(m.build().history_len(), 96);
+}
+
+#[test]
+fn paper_parameters_nesting_reads_as_the_paper_material() {
+    // The [material.*] block of the brief's parameters.toml, verbatim, with
+    // unrelated tables around it.
+    let text = "[material.yeoh]            # Table 1\nc10 = 0.57935\nc20 = -0.04953\nc30 = 0.02483\npoisson = 0.49\n\n[material.maxwell]\ngamma = [0.02301, 0.01429, 0.01326, 0.01520, 0.01613, 0.01923, 0.02194, 0.02132,\n         0.02575, 0.03220, 0.03083, 0.04522, 0.08282, 0.06142, 0.55373]\ntau_s = [8.01352e2, 9.67013e1, 1.97988e1, 4.05365e0, 7.76879e-1, 1.59060e-1,\n         2.67096e-2, 5.84217e-3, 1.04805e-3, 2.00858e-4, 3.15716e-5, 9.60953e-6,\n         1.23883e-6, 3.77065e-7, 3.73187e-8]\nfit_frequency_hz = [1.0e-3, 1.0e6]\nfit_weights = { storage = 0.333333, loss = 0.666667 }\n\n[material]\ndensity_g_per_mm3 = 1.12e-3\n\n[wear_law]\nlinear_abs = { k_w = 5.951e-4, a_w = 1.0, r2 = 0.978 }\n";
+    let m = parse(text).unwrap();
+    assert_eq!(
+        m,
+        MaterialFile {
+            path: "m.toml".into(),
+            ..MaterialFile::paper()
+        }
+    );
 }
 
 #[test]

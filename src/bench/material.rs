@@ -1,9 +1,13 @@
 //! `treadwear bench material`: time of one Gauss-point stress + tangent
 //! update for the viscoelastic law (15 branches, Table 2) and for the
-//! hyperelastic long-term law.
+//! hyperelastic long-term law; accuracy and time of the Prony identification
+//! on a master curve generated from Table 2.
 
 use crate::error::Result;
-use crate::material::{Material, Viscoelastic, Yeoh};
+use crate::identify::prony::eq38_error;
+use crate::identify::{fit_prony, master_curve, noisy_master_curve, PronyFitParams};
+use crate::io::OutDir;
+use crate::material::{Material, Prony, Viscoelastic, Yeoh, PAPER_C10, PAPER_NU};
 use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::time::Instant;
@@ -17,6 +21,10 @@ pub struct Args {
     /// Timed repeats (the median is printed).
     #[arg(long, default_value_t = 9)]
     pub repeats: usize,
+    /// Also write the synthetic master curve (Table 2, 2 % noise, seed 2021)
+    /// as DIR/master_table2_noise2.csv, for `treadwear fit prony`.
+    #[arg(long)]
+    pub write_master: Option<std::path::PathBuf>,
 }
 
 /// Median time per update in ns over `repeats` runs of `iterations` updates.
@@ -64,5 +72,48 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let (m, best) = time_update(&hyper, args.iterations, args.repeats);
     println!("  hyperelastic Yeoh (long-term):     {m:8.1} ns/update (best {best:.1} ns)");
+
+    // Prony identification on a master curve generated from Table 2.
+    let truth = Prony::paper();
+    let e0 = 4.0 * PAPER_C10 * (1.0 + PAPER_NU) / truth.gamma_inf();
+    let freqs: Vec<f64> = (0..=90)
+        .map(|i| 10f64.powf(-3.0 + i as f64 / 10.0))
+        .collect();
+    let clean = master_curve(&truth, e0, &freqs);
+    let noisy = noisy_master_curve(&truth, e0, &freqs, 0.02, 2021);
+    println!("Prony fit (Eq. 33-39, n = 15) of the Table 2 master curve, 91 points 1e-3..1e6 Hz:");
+    for (name, data) in [("noise-free", &clean), ("2 % noise (seed 2021)", &noisy)] {
+        let t0 = Instant::now();
+        let fit = fit_prony(data, &PronyFitParams::default())?;
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        println!(
+            "  {name:<22} Eq. 38: Eq. 33 tau {:.4}, fit 1 {:.4}, after Eq. 39 {:.4}, final {:.4} (vs noise-free curve {:.4}); {} branches kept; {ms:.0} ms",
+            fit.error_initial,
+            fit.error_adapted,
+            fit.error_paper,
+            fit.error_final,
+            eq38_error(&fit.prony, fit.e0, &clean),
+            fit.prony.len()
+        );
+    }
+    println!(
+        "  (Table 2 itself on the noisy curve: Eq. 38 = {:.4}, the noise floor)",
+        eq38_error(&truth, e0, &noisy)
+    );
+    if let Some(dir) = &args.write_master {
+        let out = OutDir::new(dir)?;
+        let mut csv = String::from(
+            "# Master curve of Table 2 (Eq. 7-8, E0 = 4 C10 (1 + nu) / gamma_inf) with 2 % Gaussian noise, seed 2021\nfrequency_hz,storage_mpa,loss_mpa\n",
+        );
+        for p in &noisy {
+            csv += &format!("{:e},{:e},{:e}\n", p.frequency_hz, p.storage, p.loss);
+        }
+        out.write("master_table2_noise2.csv", csv)?;
+        let target = out.commit()?;
+        println!(
+            "wrote {}",
+            target.join("master_table2_noise2.csv").display()
+        );
+    }
     Ok(())
 }

@@ -187,7 +187,7 @@ fn run_prony(a: &PronyArgs) -> Result<()> {
         f.error_final
     );
     println!(
-        "# branches kept {} (removed {}), gamma_inf = {:.5}, E0 = {:.3} MPa, E_inf = {:.4} MPa",
+        "# final series: {} branches ({} zero branches removed in the paper's scheme), gamma_inf = {:.5}, E0 = {:.3} MPa, E_inf = {:.4} MPa",
         f.prony.len(),
         f.removed,
         f.prony.gamma_inf(),

@@ -6,5 +6,7 @@ pub mod prony;
 pub mod yeoh;
 
 pub use error::IdentifyError;
-pub use prony::{fit_prony, master_curve, MasterPoint, PronyFit, PronyFitParams};
+pub use prony::{
+    fit_prony, master_curve, noisy_master_curve, MasterPoint, PronyFit, PronyFitParams,
+};
 pub use yeoh::{fit_yeoh, Mode, ModeStats, TestPoint, YeohFit, YeohFitParams};

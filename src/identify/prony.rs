@@ -117,7 +117,8 @@ pub struct PronyFit {
     pub f_inf_initial: f64,
     /// Iterations of the long-term loop.
     pub long_term_iterations: usize,
-    /// Branches removed because their modulus came out zero (negative).
+    /// Branches removed in step 3 of the paper's scheme (modulus zero: the
+    /// unconstrained solution would be negative).
     pub removed: usize,
 }
 
@@ -132,6 +133,40 @@ pub fn master_curve(prony: &Prony, e0: f64, frequencies_hz: &[f64]) -> Vec<Maste
                 storage: s,
                 loss: l,
             }
+        })
+        .collect()
+}
+
+/// A master curve with multiplicative Gaussian noise: each modulus times
+/// `(1 + rel_sigma z)`, z standard normal from a seeded SplitMix64 generator
+/// (Box-Muller), so the same seed gives the same curve on every platform.
+pub fn noisy_master_curve(
+    prony: &Prony,
+    e0: f64,
+    frequencies_hz: &[f64],
+    rel_sigma: f64,
+    seed: u64,
+) -> Vec<MasterPoint> {
+    let mut state = seed;
+    let mut uniform = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut normal = move || {
+        let u1 = uniform().max(1e-300);
+        let u2 = uniform();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+    };
+    master_curve(prony, e0, frequencies_hz)
+        .into_iter()
+        .map(|p| MasterPoint {
+            frequency_hz: p.frequency_hz,
+            storage: p.storage * (1.0 + rel_sigma * normal()),
+            loss: p.loss * (1.0 + rel_sigma * normal()),
         })
         .collect()
 }

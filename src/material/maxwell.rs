@@ -3,7 +3,7 @@
 
 use super::error::{positive, ParamError};
 use super::law::Material;
-use super::voigt::{from_voigt, Kinematics};
+use super::voigt::{assemble, from_voigt, Kinematics};
 use super::yeoh::{Yeoh, PAPER_C10, PAPER_C20, PAPER_C30, PAPER_NU};
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
@@ -235,17 +235,22 @@ impl Material for Viscoelastic {
         debug_assert!(h_n.len() == 6 * (n + 1) && h_new.len() == 6 * (n + 1));
         debug_assert!(dt >= 0.0);
         let k = Kinematics::new(C);
-        let (s_eq, d_eq) = self.eq.iso_stress_tangent(&k);
-        let (s_vol, d_vol) = self.eq.vol.stress_tangent(&k);
+        let (s_eq, a, coef) = self.eq.iso_parts(&k);
+        let (s_vol, [gv, dv]) = self.eq.vol.parts(&k);
         let s_eq_n = Vector6::from_column_slice(&h_n[6 * n..6 * n + 6]);
         let ds = s_eq - s_eq_n;
         let mut s = s_eq + s_vol;
         let mut factor = 1.0;
         for (b, (&tau, &r)) in self.prony.tau.iter().zip(&self.ratio).enumerate() {
             let x = dt / tau;
-            let em = (-x).exp_m1();
-            let e = 1.0 + em;
-            let g = if x > 0.0 { -em / x } else { 1.0 };
+            // e_k = exp(-x), g_k = (1 - e_k)/x; below x = 1e-3 the Taylor
+            // series (error < x⁴/120 ≈ 1e-14) avoids the cancellation in 1 - e_k.
+            let e = (-x).exp();
+            let g = if x > 1e-3 {
+                (1.0 - e) / x
+            } else {
+                1.0 - x * (0.5 - x * (1.0 / 6.0 - x / 24.0))
+            };
             let rg = r * g;
             let off = 6 * b;
             for i in 0..6 {
@@ -256,6 +261,15 @@ impl Material for Viscoelastic {
             factor += rg;
         }
         h_new[6 * n..6 * n + 6].copy_from_slice(s_eq.as_slice());
-        (from_voigt(&s), d_eq * factor + d_vol)
+        let [al, be, ga, de] = coef;
+        let d = assemble(
+            &k,
+            &a,
+            factor * al,
+            factor * be,
+            factor * ga + gv,
+            factor * de + dv,
+        );
+        (from_voigt(&s), d)
     }
 }

@@ -56,8 +56,6 @@ pub struct Kinematics {
     pub Cinv: Matrix3<f64>,
     /// `C⁻¹` in Voigt form.
     pub cinv: Vector6<f64>,
-    /// `C⁻¹ ⊙ C⁻¹` (Voigt matrix, see [`sym_product`]).
-    pub cinv_sym: Matrix6<f64>,
     /// `I1 = tr C`.
     pub I1: f64,
     /// `J^(-2/3)`.
@@ -82,10 +80,40 @@ impl Kinematics {
             J,
             Cinv,
             cinv: to_voigt(&Cinv),
-            cinv_sym: sym_product(&Cinv),
             I1,
             Jm23,
             I1_bar: Jm23 * I1,
         }
     }
+}
+
+/// Tangent of the form
+/// `D = α a⊗a + β (1⊗c + c⊗1) + γ c⊗c + δ C⁻¹⊙C⁻¹` (`c = C⁻¹` in Voigt
+/// form), which covers the isochoric and volumetric parts of the Yeoh law;
+/// assembled in one pass over the upper triangle (it is symmetric).
+pub fn assemble(
+    k: &Kinematics,
+    a: &Vector6<f64>,
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
+    delta: f64,
+) -> Matrix6<f64> {
+    let c = &k.cinv;
+    let ci = &k.Cinv;
+    let one = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+    let mut m = Matrix6::zeros();
+    for (r, &(i, j)) in VOIGT.iter().enumerate() {
+        let (ar, cr, or) = (alpha * a[r], c[r], one[r]);
+        for (col, &(p, q)) in VOIGT.iter().enumerate().skip(r) {
+            let sym = 0.5 * (ci[(i, p)] * ci[(j, q)] + ci[(i, q)] * ci[(j, p)]);
+            let v = ar * a[col]
+                + beta * (or * c[col] + cr * one[col])
+                + gamma * cr * c[col]
+                + delta * sym;
+            m[(r, col)] = v;
+            m[(col, r)] = v;
+        }
+    }
+    m
 }

@@ -1,6 +1,6 @@
 //! Volumetric part of the rubber law (Hartung et al. 2021, Eq. 18-19).
 
-use super::voigt::Kinematics;
+use super::voigt::{assemble, Kinematics};
 use nalgebra::{Matrix6, Vector6};
 
 /// Volumetric energy `Ψ_vol = κ0/2 (J - 1)²` (Eq. 18). It is elastic: the
@@ -32,10 +32,17 @@ impl Volumetric {
     /// tangent `ℂ_vol = 2 ∂S_vol/∂C = J (p + J κ0) C⁻¹⊗C⁻¹ - 2 J p C⁻¹⊙C⁻¹`
     /// (from `∂J/∂C = J/2 C⁻¹` and `∂C⁻¹/∂C = -C⁻¹⊙C⁻¹`), both in Voigt form.
     pub fn stress_tangent(&self, k: &Kinematics) -> (Vector6<f64>, Matrix6<f64>) {
+        let (s, [g, d]) = self.parts(k);
+        (s, assemble(k, &s, 0.0, 0.0, g, d))
+    }
+
+    /// Stress and the coefficients `[γ, δ]` of the tangent in the form of
+    /// [`assemble`]: `γ = J (p + J κ0)`, `δ = -2 J p`.
+    pub(crate) fn parts(&self, k: &Kinematics) -> (Vector6<f64>, [f64; 2]) {
         let p = self.kappa0 * (k.J - 1.0);
-        let s = k.cinv * (k.J * p);
-        let d = k.cinv * k.cinv.transpose() * (k.J * (p + k.J * self.kappa0))
-            - k.cinv_sym * (2.0 * k.J * p);
-        (s, d)
+        (
+            k.cinv * (k.J * p),
+            [k.J * (p + k.J * self.kappa0), -2.0 * k.J * p],
+        )
     }
 }

@@ -3,7 +3,7 @@
 
 use super::error::{finite, positive, ParamError};
 use super::law::Material;
-use super::voigt::{identity, Kinematics};
+use super::voigt::{assemble, identity, Kinematics};
 use super::volumetric::Volumetric;
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
@@ -107,18 +107,48 @@ impl Yeoh {
 
     /// Isochoric stress `S_iso` and tangent `ℂ_iso` in Voigt form.
     pub(crate) fn iso_stress_tangent(&self, k: &Kinematics) -> (Vector6<f64>, Matrix6<f64>) {
+        let (s, a, [al, be, ga, de]) = self.iso_parts(k);
+        (s, assemble(k, &a, al, be, ga, de))
+    }
+
+    /// `S_iso`, `A = ∂Ī1/∂C` and the coefficients of `ℂ_iso` in the form of
+    /// [`assemble`]: `[4 W2, -4 W1 J^(-2/3)/3, 4 W1 Ī1/9, 4 W1 Ī1/3]`.
+    pub(crate) fn iso_parts(&self, k: &Kinematics) -> (Vector6<f64>, Vector6<f64>, [f64; 4]) {
         let w1 = self.dw(k.I1_bar);
         let w2 = self.ddw(k.I1_bar);
-        let one = identity();
-        let a = (one - k.cinv * (k.I1 / 3.0)) * k.Jm23;
+        let a = (identity() - k.cinv * (k.I1 / 3.0)) * k.Jm23;
         let s = a * (2.0 * w1);
-        let mixed = one * k.cinv.transpose();
-        let d = a * a.transpose() * (4.0 * w2)
-            + ((mixed + mixed.transpose()) * (-k.Jm23 / 3.0)
-                + k.cinv * k.cinv.transpose() * (k.I1_bar / 9.0)
-                + k.cinv_sym * (k.I1_bar / 3.0))
-                * (4.0 * w1);
-        (s, d)
+        (
+            s,
+            a,
+            [
+                4.0 * w2,
+                -4.0 * w1 * k.Jm23 / 3.0,
+                4.0 * w1 * k.I1_bar / 9.0,
+                4.0 * w1 * k.I1_bar / 3.0,
+            ],
+        )
+    }
+
+    /// Stress and tangent of the whole law with the isochoric part scaled by
+    /// `factor` in the tangent (1 for the hyperelastic law; Eq. 14 factor
+    /// for the viscoelastic one). Returns `(S_iso, S_vol, D)`.
+    pub(crate) fn stress_parts(
+        &self,
+        k: &Kinematics,
+        factor: f64,
+    ) -> (Vector6<f64>, Vector6<f64>, Matrix6<f64>) {
+        let (si, a, [al, be, ga, de]) = self.iso_parts(k);
+        let (sv, [gv, dv]) = self.vol.parts(k);
+        let d = assemble(
+            k,
+            &a,
+            factor * al,
+            factor * be,
+            factor * ga + gv,
+            factor * de + dv,
+        );
+        (si, sv, d)
     }
 
     /// Isochoric second Piola-Kirchhoff stress `S_iso = 2 ∂Ψ_YEOH(Ī1)/∂C`.
@@ -157,8 +187,7 @@ impl Material for Yeoh {
         _h_new: &mut [f64],
     ) -> (Matrix3<f64>, Matrix6<f64>) {
         let k = Kinematics::new(C);
-        let (si, di) = self.iso_stress_tangent(&k);
-        let (sv, dv) = self.vol.stress_tangent(&k);
-        (super::voigt::from_voigt(&(si + sv)), di + dv)
+        let (si, sv, d) = self.stress_parts(&k, 1.0);
+        (super::voigt::from_voigt(&(si + sv)), d)
     }
 }
