@@ -1,12 +1,292 @@
-//! `treadwear bench mesh`.
+//! `treadwear bench mesh`: spline fit and meshing speed, mesh quality,
+//! boundary deviation and area error on analytic block contours (and on
+//! the generated photo cases' ground-truth contours).
+//!
+//! Also holds the analytic test contours used by the mesh tests.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::geometry::{fit_smoothing_spline, seed_edges, Contour, SeedParams};
+use crate::mesh::{boundary_fit, extrude, structured_mesh, MeshParams, QuadMesh};
+use std::time::Instant;
 
 /// Arguments of `treadwear bench mesh`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Repetitions per timing (the median is printed).
+    #[arg(long, default_value_t = 21)]
+    pub repeats: usize,
+}
+
+/// Deterministic normal deviates (xorshift64* + Box-Muller), for test contours.
+pub struct Noise(u64);
+
+impl Noise {
+    pub fn new(seed: u64) -> Self {
+        Noise(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        ((v >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    /// A standard normal deviate.
+    pub fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// Shape of an analytic pre-conditioned block (mm).
+#[derive(Debug, Clone, Copy)]
+pub struct BlockShape {
+    pub length: f64,
+    pub height: f64,
+    /// Radius of the rounded leading (min x) bottom edge.
+    pub leading_radius: f64,
+    /// Radius of the rounded trailing bottom edge.
+    pub trailing_radius: f64,
+    /// Amplitude of the S-shaped contact surface (one sine period, tapered
+    /// to zero slope at both ends).
+    pub s_amplitude: f64,
+    /// Camera resolution: contour points per mm.
+    pub px_per_mm: f64,
+    /// Normal scatter of the points, px (0.2 px for a sub-pixel contour).
+    pub noise_px: f64,
+    pub seed: u64,
+}
+
+impl Default for BlockShape {
+    fn default() -> Self {
+        BlockShape {
+            length: 30.0,
+            height: 11.245,
+            leading_radius: 1.5,
+            trailing_radius: 0.4,
+            s_amplitude: 0.3,
+            px_per_mm: 40.0,
+            noise_px: 0.2,
+            seed: 1,
+        }
+    }
+}
+
+/// The analytic pre-conditioned block contour, CCW, densely sampled with
+/// scatter on the sides and the contact surface (the glued top stays at
+/// y = 0): left side, leading arc, S-shaped bottom
+/// `y = -h - a sin(2 pi u) sin^2(pi u)`, trailing arc, right side, top.
+/// Also returns the exact (noise-free) polygon.
+pub fn preconditioned_block(s: &BlockShape) -> (Contour, Contour) {
+    let (l, h, r, rt) = (s.length, s.height, s.leading_radius, s.trailing_radius);
+    let ds = 1.0 / s.px_per_mm;
+    let mut exact: Vec<([f64; 2], bool)> = Vec::new();
+    let line = |a: [f64; 2], b: [f64; 2], noisy: bool, out: &mut Vec<([f64; 2], bool)>| {
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let k = (len / ds).ceil().max(1.0) as usize;
+        for i in 0..k {
+            let t = i as f64 / k as f64;
+            out.push(([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])], noisy));
+        }
+    };
+    let arc = |c: [f64; 2], rad: f64, a0: f64, a1: f64, out: &mut Vec<([f64; 2], bool)>| {
+        let k = ((rad * (a1 - a0).abs()) / ds).ceil().max(1.0) as usize;
+        for i in 0..k {
+            let a = a0 + (a1 - a0) * i as f64 / k as f64;
+            out.push(([c[0] + rad * a.cos(), c[1] + rad * a.sin()], true));
+        }
+    };
+    let pi = std::f64::consts::PI;
+    // Left side (top-left down), leading arc, bottom, trailing arc, right side, top.
+    line([0.0, 0.0], [0.0, -h + r], true, &mut exact);
+    arc([r, -h + r], r, pi, 1.5 * pi, &mut exact);
+    let lb = l - r - rt;
+    let kb = (lb / ds).ceil() as usize;
+    for i in 0..kb {
+        let u = i as f64 / kb as f64;
+        let x = r + lb * u;
+        let y = -h - s.s_amplitude * (2.0 * pi * u).sin() * (pi * u).sin().powi(2);
+        exact.push(([x, y], true));
+    }
+    arc([l - rt, -h + rt], rt, 1.5 * pi, 2.0 * pi, &mut exact);
+    line([l, -h + rt], [l, 0.0], true, &mut exact);
+    line([l, 0.0], [0.0, 0.0], false, &mut exact);
+    let mut noise = Noise::new(s.seed);
+    let sigma = s.noise_px / s.px_per_mm;
+    let noisy: Vec<[f64; 2]> = exact
+        .iter()
+        .map(|(p, n)| {
+            if *n && p[1] < -1e-9 {
+                [p[0] + sigma * noise.normal(), p[1] + sigma * noise.normal()]
+            } else {
+                *p
+            }
+        })
+        .collect();
+    (
+        Contour::new(noisy),
+        Contour::new(exact.into_iter().map(|e| e.0).collect()),
+    )
+}
+
+/// An ellipse with semi-axes `a`, `b` centred at `c`, `m` points, isotropic
+/// scatter `sigma` mm per coordinate.
+pub fn ellipse(a: f64, b: f64, c: [f64; 2], m: usize, sigma: f64, seed: u64) -> Contour {
+    let mut noise = Noise::new(seed);
+    Contour::new(
+        (0..m)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / m as f64;
+                [
+                    c[0] + a * t.cos() + sigma * noise.normal(),
+                    c[1] + b * t.sin() + sigma * noise.normal(),
+                ]
+            })
+            .collect(),
+    )
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn time_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut t = Vec::with_capacity(repeats);
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let s = Instant::now();
+        let r = f();
+        t.push(s.elapsed().as_secs_f64() * 1e3);
+        last = Some(r);
+    }
+    (median(t), last.expect("at least one run"))
+}
+
+/// The contour cases of the benchmark: (name, contour).
+pub fn bench_contours() -> Vec<(String, Contour)> {
+    let mut v = Vec::new();
+    let base = BlockShape::default();
+    v.push((
+        "analytic 40 px/mm".to_string(),
+        preconditioned_block(&base).0,
+    ));
+    v.push((
+        "analytic 25 px/mm, r 2.0, a 0.5".to_string(),
+        preconditioned_block(&BlockShape {
+            px_per_mm: 25.0,
+            leading_radius: 2.0,
+            s_amplitude: 0.5,
+            seed: 2,
+            ..base
+        })
+        .0,
+    ));
+    v.push((
+        "analytic 60 px/mm, r 1.0, a 0.2".to_string(),
+        preconditioned_block(&BlockShape {
+            px_per_mm: 60.0,
+            leading_radius: 1.0,
+            s_amplitude: 0.2,
+            seed: 3,
+            ..base
+        })
+        .0,
+    ));
+    v
+}
 
 /// Run the benchmark.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("bench mesh", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    let r = args.repeats.max(1);
+    println!("treadwear bench mesh (release build, median of {r} runs)");
+    println!();
+    println!("unworn block 30 x 11.245 mm");
+    let (t_rect, q) = time_ms(r, || QuadMesh::rectangle(30.0, 11.245, 25, 9));
+    let (t_ext, hx) = time_ms(r, || extrude(&q, 20.0, 20));
+    let hx = hx?;
+    println!(
+        "  25 x 9 = {} quads in {:.3} ms; extruded 20 x 1 mm: {} hexahedra in {:.3} ms, volume {:.3} mm^3 (exact {:.3})",
+        q.elements.len(),
+        t_rect,
+        hx.elements.len(),
+        t_ext,
+        hx.volume(),
+        30.0 * 11.245 * 20.0
+    );
+    let params = MeshParams::default();
+    for (name, c) in bench_contours() {
+        println!();
+        let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
+        let fit = fit?;
+        println!(
+            "{name}: {} points, {} knot spans, sigma {:.4} mm, s = {:.4} mm^2",
+            c.points.len(),
+            fit.knots,
+            fit.sigma_mm,
+            fit.smoothing
+        );
+        println!(
+            "  spline fit {:.2} ms; deviation from the contour: max {:.4} mm, RMS {:.4} mm; spline area {:.3} mm^2 (contour polygon {:.3})",
+            t_fit,
+            fit.max_dev_mm,
+            fit.rms_dev_mm,
+            fit.spline.signed_area(),
+            c.area()
+        );
+        println!(
+            "  {:>9} {:>9} {:>8} {:>8} {:>7} {:>11} {:>11} {:>10} {:>10}",
+            "nx x ny",
+            "elements",
+            "mesh ms",
+            "min SJ",
+            "max AR",
+            "angles deg",
+            "bnd dev mm",
+            "area err",
+            "tiling"
+        );
+        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
+            let sp = SeedParams { nx, ny };
+            let (t_mesh, res) = time_ms(r, || {
+                let seed = seed_edges(&fit.spline, &sp)?;
+                let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+                Ok::<_, crate::Error>(m)
+            });
+            let m = res?;
+            let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+            println!(
+                "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
+                format!("{nx} x {ny}"),
+                m.mesh.elements.len(),
+                t_mesh,
+                m.quality.min_scaled_jacobian,
+                m.quality.max_aspect_ratio,
+                m.quality.min_angle_deg,
+                m.quality.max_angle_deg,
+                b.max_node_dev_mm,
+                100.0 * b.area_rel_error,
+                b.tiling_error
+            );
+            if (nx, ny) == (32, 8) {
+                let (t_ext, h) = time_ms(r, || extrude(&m.mesh, 20.0, 20));
+                let h = h?;
+                println!(
+                    "  {:>9} extruded 20 x 1 mm: {} hexahedra in {:.3} ms, volume {:.2} mm^3 = 20 x area {:.2}",
+                    "",
+                    h.elements.len(),
+                    t_ext,
+                    h.volume(),
+                    20.0 * m.mesh.area()
+                );
+            }
+        }
+    }
+    println!();
+    println!(
+        "mesh ms = edge seeding + Coons + Winslow smoothing with sliding sides + quality check"
+    );
+    println!("min SJ = min scaled Jacobian; AR = longest/shortest edge; bnd dev = max distance of a boundary node from the spline");
+    println!("area err = (mesh area - spline area) / spline area (straight edges); tiling = mesh area + chord segments - spline area, mm^2");
+    Ok(())
 }

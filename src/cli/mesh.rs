@@ -1,12 +1,101 @@
-//! `treadwear mesh`.
+//! `treadwear mesh`: contour CSV (or an unworn block) -> structured mesh files.
 
 use crate::error::{Error, Result};
+use crate::mesh::MeshParams;
+use crate::pipeline::mesh::{run_mesh, MeshJob};
+use std::path::PathBuf;
 
 /// Arguments of `treadwear mesh`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Contour CSV: header `x_mm,y_mm`, one closed polyline in mm (y = 0 at the
+    /// glued top, block at y < 0), e.g. the `contour.csv` of `treadwear contour`.
+    pub contour: Option<PathBuf>,
+    /// Mesh an unworn rectangular block LENGTHxHEIGHT in mm instead (e.g. 30x11.245).
+    #[arg(long, value_name = "LxH", conflicts_with = "contour")]
+    pub block: Option<String>,
+    /// Elements along the contact surface and the top (d = l/nx; paper: 25).
+    #[arg(long, default_value_t = 25)]
+    pub nx: usize,
+    /// Elements along each side (paper: 9 for the unworn block).
+    #[arg(long, default_value_t = 9)]
+    pub ny: usize,
+    /// Extrude to 3D hexahedra over this width in mm (paper: 20).
+    #[arg(long, value_name = "WIDTH_MM")]
+    pub extrude: Option<f64>,
+    /// Layers of the extrusion (default: 1 mm layers).
+    #[arg(long, requires = "extrude")]
+    pub nz: Option<usize>,
+    /// Smoothing budget of the B-spline: residual sum of squares in mm^2
+    /// (default: number of points x estimated noise variance).
+    #[arg(long, value_name = "S")]
+    pub smoothing: Option<f64>,
+    /// Smallest acceptable element scaled Jacobian (0..1).
+    #[arg(long, default_value_t = 0.2)]
+    pub min_scaled_jacobian: f64,
+    /// Output folder: mesh.vtu, mesh.inp, mesh.msh, mesh.json.
+    #[arg(long, default_value = "out/mesh")]
+    pub out: PathBuf,
+}
+
+fn parse_block(s: &str) -> Result<[f64; 2]> {
+    let bad = || Error::Argument {
+        name: "--block".into(),
+        value: s.into(),
+        reason: "expected LENGTHxHEIGHT in mm, e.g. 30x11.245".into(),
+    };
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let l: f64 = a.trim().parse().map_err(|_| bad())?;
+    let h: f64 = b.trim().parse().map_err(|_| bad())?;
+    Ok([l, h])
+}
 
 /// Run `treadwear mesh`.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("mesh", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    let block = args.block.as_deref().map(parse_block).transpose()?;
+    let mut params = MeshParams::default();
+    params.seed.nx = args.nx;
+    params.seed.ny = args.ny;
+    params.smoothing.smoothing = args.smoothing;
+    if !(args.min_scaled_jacobian > 0.0 && args.min_scaled_jacobian <= 1.0) {
+        return Err(Error::Argument {
+            name: "--min-scaled-jacobian".into(),
+            value: args.min_scaled_jacobian.to_string(),
+            reason: "must be in (0, 1]".into(),
+        });
+    }
+    params.structured.quality.min_scaled_jacobian = args.min_scaled_jacobian;
+    let extrude = args.extrude.map(|w| {
+        let nz = args.nz.unwrap_or_else(|| (w.round() as usize).max(1));
+        (w, nz)
+    });
+    let job = MeshJob {
+        contour: args.contour.clone(),
+        block,
+        params,
+        extrude,
+        out: args.out.clone(),
+    };
+    let s = run_mesh(&job)?;
+    println!(
+        "{}: {} nodes, {} {} elements; min scaled Jacobian {:.3}, max aspect ratio {:.2}, angles {:.1}..{:.1} deg",
+        job.out.display(),
+        s.nodes,
+        s.elements,
+        s.element_type,
+        s.min_scaled_jacobian,
+        s.max_aspect_ratio,
+        s.min_angle_deg,
+        s.max_angle_deg
+    );
+    if s.source == "contour" {
+        println!(
+            "spline: max deviation {:.4} mm, RMS {:.4} mm from the contour; boundary nodes within {:.1e} mm; area error {:+.4} %",
+            s.spline_max_dev_mm,
+            s.spline_rms_dev_mm,
+            s.boundary_max_dev_mm,
+            100.0 * s.area_rel_error
+        );
+    }
+    Ok(())
 }

@@ -1,6 +1,6 @@
 //! Plane quadrilateral meshes.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 /// A 2D mesh of 4-node quadrilaterals in mm (world frame: x along the block,
 /// y up, top surface at y = 0). Element nodes are counter-clockwise.
@@ -84,6 +84,45 @@ impl QuadMesh {
     /// A node set by name.
     pub fn node_set(&self, name: &str) -> Option<&[usize]> {
         self.node_sets.get(name).map(|v| v.as_slice())
+    }
+
+    /// Boundary edges as `(element, local face)`: face `k` joins element nodes
+    /// `k` and `k + 1` (mod 4), i.e. Abaqus face `S{k+1}`; an edge is on the
+    /// boundary when no other element shares it.
+    pub fn boundary_faces(&self) -> Vec<(usize, usize)> {
+        let mut count: HashMap<(usize, usize), usize> = HashMap::new();
+        let key = |a: usize, b: usize| (a.min(b), a.max(b));
+        for el in &self.elements {
+            for k in 0..4 {
+                *count.entry(key(el[k], el[(k + 1) % 4])).or_default() += 1;
+            }
+        }
+        let mut out = Vec::new();
+        for (e, el) in self.elements.iter().enumerate() {
+            for k in 0..4 {
+                if count[&key(el[k], el[(k + 1) % 4])] == 1 {
+                    out.push((e, k));
+                }
+            }
+        }
+        out
+    }
+
+    /// Edge set of a node set: the boundary edges whose two nodes are both in
+    /// the node set `name` (e.g. `bottom` gives the contact faces), as
+    /// `(element, local face)` (see [`QuadMesh::boundary_faces`]).
+    pub fn face_set(&self, name: &str) -> Vec<(usize, usize)> {
+        let Some(set) = self.node_sets.get(name) else {
+            return Vec::new();
+        };
+        let member: HashSet<usize> = set.iter().copied().collect();
+        self.boundary_faces()
+            .into_iter()
+            .filter(|&(e, k)| {
+                let el = self.elements[e];
+                member.contains(&el[k]) && member.contains(&el[(k + 1) % 4])
+            })
+            .collect()
     }
 }
 

@@ -1,0 +1,662 @@
+//! Smoothing B-spline of a closed contour (Section 2.5.2: "the data points are
+//! smoothed by B-splines ... balanced between avoiding sharp asperities to
+//! ensure proper meshing and preserving the original contour").
+//!
+//! # Method
+//!
+//! A closed, parametric, cubic, periodic B-spline `S(t) = sum_j c_j B_j(t)`,
+//! `t in [0, 1)`, fitted to the contour points `p_k` at their chord-length
+//! parameters `t_k` (as Dierckx 1982, ref. [29] of the paper, and scipy's
+//! `splprep(per=1, s=...)`). The smoothing condition is Dierckx's: the
+//! residual sum of squares meets a budget `s`,
+//!
+//! ```text
+//!   RSS = sum_k |p_k - S(t_k)|^2 = s ,
+//! ```
+//!
+//! but instead of Dierckx's knot insertion the spline is a **P-spline**
+//! (Eilers & Marx 1996): many uniform periodic knots (one per
+//! `points_per_knot` data points) and a cyclic second-difference penalty,
+//!
+//! ```text
+//!   min_c  sum_k |p_k - S(t_k)|^2 + lambda * sum_j |c_{j-1} - 2 c_j + c_{j+1}|^2 ,
+//!   (B^T B + lambda D^T D) c = B^T p ,
+//! ```
+//!
+//! with `lambda` found by bisection on `log lambda` so that `RSS(lambda) = s`
+//! (RSS grows monotonically with `lambda`). Why this instead of knot
+//! insertion: the normal matrix is a fixed cyclic band (half-bandwidth 3), so
+//! every trial `lambda` is one sparse Cholesky solve (`faer`), the 1-D search
+//! is robust (monotone), and the result does not depend on where knots were
+//! inserted. The `splines` crate only interpolates.
+//!
+//! Default budget: `s = m sigma^2` (m points) with the noise level `sigma`
+//! estimated from the data (median of the normal components of second
+//! differences, `sigma = MAD / 0.6745 / sqrt(6)`, at least
+//! `sigma_floor_mm`), i.e. the spline removes scatter at the noise level and
+//! asperities much narrower than a few points, and keeps everything larger.
+//! A user value (`--smoothing S`, mm^2) replaces `s`.
+//!
+//! Deviation from the data is reported as the distance of every data point
+//! from the spline curve (closest-point projection), max and RMS.
+
+use super::{Contour, GeometryError};
+use faer::prelude::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+/// Parameters of the smoothing fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothingParams {
+    /// Smoothing budget `s` in mm^2 (residual sum of squares); `None` = `m sigma^2`.
+    pub smoothing: Option<f64>,
+    /// Noise level sigma in mm; `None` = estimated from the data.
+    pub sigma_mm: Option<f64>,
+    /// Lower bound for the estimated sigma, mm (0.1 px at 50 px/mm).
+    pub sigma_floor_mm: f64,
+    /// Data points per knot span (uniform knots).
+    pub points_per_knot: f64,
+    /// Upper bound on the number of knot spans.
+    pub max_knots: usize,
+}
+
+impl Default for SmoothingParams {
+    fn default() -> Self {
+        SmoothingParams {
+            smoothing: None,
+            sigma_mm: None,
+            sigma_floor_mm: 0.002,
+            points_per_knot: 2.0,
+            max_knots: 4000,
+        }
+    }
+}
+
+/// A closed uniform periodic cubic B-spline curve in mm, parameter `t in [0, 1)`
+/// (any real `t` is taken modulo 1). Counter-clockwise when built from a CCW contour.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BSpline {
+    coef: Vec<[f64; 2]>,
+    /// Cumulative arc length at the span starts, `arc[n]` = total length.
+    arc: Vec<f64>,
+}
+
+/// Result of [`fit_smoothing_spline`].
+#[derive(Debug, Clone)]
+pub struct SplineFit {
+    pub spline: BSpline,
+    /// Penalty weight found by the search.
+    pub lambda: f64,
+    /// Smoothing budget used, mm^2.
+    pub smoothing: f64,
+    /// Noise level behind the default budget, mm.
+    pub sigma_mm: f64,
+    /// Residual sum of squares at the data parameters, mm^2.
+    pub rss: f64,
+    /// Max distance of a data point from the spline curve, mm.
+    pub max_dev_mm: f64,
+    /// RMS distance of the data points from the spline curve, mm.
+    pub rms_dev_mm: f64,
+    /// Number of knot spans (= control points).
+    pub knots: usize,
+    /// Chord-length parameters of the (deduplicated) data points.
+    pub params: Vec<f64>,
+}
+
+const GL5: [(f64, f64); 5] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_08),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_08),
+];
+
+/// Uniform cubic B-spline weights of the 4 control points of a span at local `u`.
+fn weights(u: f64) -> [f64; 4] {
+    let v = 1.0 - u;
+    [
+        v * v * v / 6.0,
+        (3.0 * u * u * u - 6.0 * u * u + 4.0) / 6.0,
+        (-3.0 * u * u * u + 3.0 * u * u + 3.0 * u + 1.0) / 6.0,
+        u * u * u / 6.0,
+    ]
+}
+
+fn dweights(u: f64) -> [f64; 4] {
+    let v = 1.0 - u;
+    [
+        -0.5 * v * v,
+        1.5 * u * u - 2.0 * u,
+        -1.5 * u * u + u + 0.5,
+        0.5 * u * u,
+    ]
+}
+
+fn d2weights(u: f64) -> [f64; 4] {
+    [1.0 - u, 3.0 * u - 2.0, 1.0 - 3.0 * u, u]
+}
+
+impl BSpline {
+    /// Build from control points (at least 4) and tabulate arc length.
+    pub fn from_control_points(coef: Vec<[f64; 2]>) -> Self {
+        assert!(
+            coef.len() >= 4,
+            "a periodic cubic B-spline needs >= 4 control points"
+        );
+        let n = coef.len();
+        let mut s = BSpline {
+            coef,
+            arc: vec![0.0; n + 1],
+        };
+        for i in 0..n {
+            let a = i as f64 / n as f64;
+            let len = s.speed_integral(a, a + 1.0 / n as f64);
+            s.arc[i + 1] = s.arc[i] + len;
+        }
+        s
+    }
+
+    /// Control points.
+    pub fn control_points(&self) -> &[[f64; 2]] {
+        &self.coef
+    }
+
+    /// Number of knot spans.
+    pub fn spans(&self) -> usize {
+        self.coef.len()
+    }
+
+    fn span(&self, t: f64) -> (usize, f64) {
+        let n = self.coef.len();
+        let x = t.rem_euclid(1.0) * n as f64;
+        let i = (x.floor() as usize).min(n - 1);
+        (i, (x - i as f64).clamp(0.0, 1.0))
+    }
+
+    fn combine(&self, i: usize, w: [f64; 4], scale: f64) -> [f64; 2] {
+        let n = self.coef.len();
+        let mut p = [0.0; 2];
+        for (r, wr) in w.iter().enumerate() {
+            let c = self.coef[(i + r) % n];
+            p[0] += wr * c[0];
+            p[1] += wr * c[1];
+        }
+        [p[0] * scale, p[1] * scale]
+    }
+
+    /// Point `S(t)`.
+    pub fn eval(&self, t: f64) -> [f64; 2] {
+        let (i, u) = self.span(t);
+        self.combine(i, weights(u), 1.0)
+    }
+
+    /// First derivative `dS/dt`.
+    pub fn deriv(&self, t: f64) -> [f64; 2] {
+        let (i, u) = self.span(t);
+        self.combine(i, dweights(u), self.coef.len() as f64)
+    }
+
+    /// Second derivative `d2S/dt2`.
+    pub fn deriv2(&self, t: f64) -> [f64; 2] {
+        let (i, u) = self.span(t);
+        let n = self.coef.len() as f64;
+        self.combine(i, d2weights(u), n * n)
+    }
+
+    /// Signed curvature at `t` (positive where a CCW curve turns left), 1/mm.
+    pub fn curvature(&self, t: f64) -> f64 {
+        let d = self.deriv(t);
+        let dd = self.deriv2(t);
+        (d[0] * dd[1] - d[1] * dd[0]) / (d[0] * d[0] + d[1] * d[1]).powf(1.5)
+    }
+
+    fn speed(&self, t: f64) -> f64 {
+        let d = self.deriv(t);
+        d[0].hypot(d[1])
+    }
+
+    /// Integral of |S'| over [a, b] within (at most) one span: 5-point Gauss.
+    fn speed_integral(&self, a: f64, b: f64) -> f64 {
+        let h = 0.5 * (b - a);
+        let mid = 0.5 * (a + b);
+        GL5.iter()
+            .map(|(x, w)| w * self.speed(mid + h * x))
+            .sum::<f64>()
+            * h
+    }
+
+    /// Total arc length, mm.
+    pub fn length(&self) -> f64 {
+        self.arc[self.coef.len()]
+    }
+
+    /// Arc length from `t = 0` to `t` (unwrapped: `t = 1.5` gives length + half).
+    pub fn arc_at(&self, t: f64) -> f64 {
+        let turns = t.floor();
+        let (i, u) = self.span(t);
+        let n = self.coef.len() as f64;
+        let a = i as f64 / n;
+        turns * self.length() + self.arc[i] + self.speed_integral(a, a + u / n)
+    }
+
+    /// Parameter (unwrapped, like [`BSpline::arc_at`]) at arc length `s`.
+    pub fn param_at_arc(&self, s: f64) -> f64 {
+        let len = self.length();
+        let turns = (s / len).floor();
+        let r = s - turns * len;
+        let n = self.coef.len();
+        // Span containing r.
+        let i = match self.arc.binary_search_by(|v| v.total_cmp(&r)) {
+            Ok(k) => k.min(n - 1),
+            Err(k) => k.saturating_sub(1).min(n - 1),
+        };
+        let (lo, hi) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+        let (mut a, mut b) = (lo, hi);
+        let mut t = lo + (r - self.arc[i]) / (self.arc[i + 1] - self.arc[i]).max(1e-300) / n as f64;
+        for _ in 0..50 {
+            let f = self.arc[i] + self.speed_integral(lo, t) - r;
+            if f.abs() < 1e-13 * len.max(1.0) {
+                break;
+            }
+            if f > 0.0 {
+                b = t;
+            } else {
+                a = t;
+            }
+            let mut tn = t - f / self.speed(t).max(1e-300);
+            if !(tn > a && tn < b) {
+                tn = 0.5 * (a + b);
+            }
+            t = tn;
+        }
+        turns + t
+    }
+
+    /// Area enclosed by the curve (Green's theorem, exact: the integrand
+    /// `(x y' - y x') / 2` is a degree-5 polynomial per span, 5-point Gauss is exact
+    /// up to degree 9). Positive for counter-clockwise.
+    pub fn signed_area(&self) -> f64 {
+        self.green_integral(0.0, 1.0)
+    }
+
+    /// `integral_a^b (x y' - y x') / 2 dt` for `a <= b` (unwrapped parameters).
+    /// The signed area between the curve piece and its chord is this minus
+    /// `(x_a y_b - x_b y_a) / 2`.
+    pub fn green_integral(&self, a: f64, b: f64) -> f64 {
+        let n = self.coef.len() as f64;
+        let mut total = 0.0;
+        let mut lo = a;
+        while lo < b {
+            let mut span_end = ((lo * n).floor() + 1.0) / n;
+            if span_end <= lo {
+                span_end += 1.0 / n;
+            }
+            let hi = span_end.min(b);
+            let h = 0.5 * (hi - lo);
+            let mid = 0.5 * (hi + lo);
+            for (x, w) in GL5 {
+                let t = mid + h * x;
+                let p = self.eval(t);
+                let d = self.deriv(t);
+                total += w * h * 0.5 * (p[0] * d[1] - p[1] * d[0]);
+            }
+            lo = hi;
+        }
+        total
+    }
+
+    /// Equally spaced parameter samples, `k` points.
+    pub fn sample(&self, k: usize) -> Vec<[f64; 2]> {
+        (0..k).map(|i| self.eval(i as f64 / k as f64)).collect()
+    }
+
+    /// Closest point on the curve to `p` by Newton iterations on
+    /// `(S(t) - p) . S'(t) = 0` from the parameter `hint`; returns the
+    /// (unwrapped, near `hint`) parameter and the distance. Steps are limited
+    /// to one knot span, so the result is the local closest point.
+    pub fn project_from(&self, p: [f64; 2], hint: f64) -> (f64, f64) {
+        let h = 1.0 / self.coef.len() as f64;
+        let mut t = hint;
+        for _ in 0..30 {
+            let s = self.eval(t);
+            let d = self.deriv(t);
+            let dd = self.deriv2(t);
+            let r = [s[0] - p[0], s[1] - p[1]];
+            let f = r[0] * d[0] + r[1] * d[1];
+            let fp = d[0] * d[0] + d[1] * d[1] + r[0] * dd[0] + r[1] * dd[1];
+            let step = if fp > 0.0 {
+                (f / fp).clamp(-h, h)
+            } else {
+                // Away from a minimum: move downhill by one span fraction.
+                0.25 * h * f.signum()
+            };
+            t -= step;
+            if step.abs() < 1e-13 {
+                break;
+            }
+        }
+        let s = self.eval(t);
+        (t, (s[0] - p[0]).hypot(s[1] - p[1]))
+    }
+
+    /// Global closest point to `p`: coarse search over 2 samples per span,
+    /// then [`BSpline::project_from`]. Returns `(t in [0,1), distance)`.
+    pub fn closest(&self, p: [f64; 2]) -> (f64, f64) {
+        let k = 2 * self.coef.len();
+        let mut best = (0.0, f64::INFINITY);
+        for i in 0..k {
+            let t = i as f64 / k as f64;
+            let s = self.eval(t);
+            let d = (s[0] - p[0]).hypot(s[1] - p[1]);
+            if d < best.1 {
+                best = (t, d);
+            }
+        }
+        let (t, d) = self.project_from(p, best.0);
+        if d <= best.1 {
+            (t.rem_euclid(1.0), d)
+        } else {
+            best
+        }
+    }
+
+    /// Axis-aligned bounding box `[xmin, ymin, xmax, ymax]` of the curve
+    /// (from 2 samples per span; the spans are a few data spacings long, so
+    /// this is within round-off of the extremes for block contours).
+    pub fn bbox(&self) -> [f64; 4] {
+        Contour {
+            points: self.sample(2 * self.coef.len()),
+        }
+        .bbox()
+    }
+}
+
+/// Chord-length parameters of closed polyline points, in [0, 1).
+pub fn chord_length_params(pts: &[[f64; 2]]) -> Vec<f64> {
+    let m = pts.len();
+    let mut t = Vec::with_capacity(m);
+    let mut acc = 0.0;
+    for k in 0..m {
+        t.push(acc);
+        let q = pts[(k + 1) % m];
+        acc += (q[0] - pts[k][0]).hypot(q[1] - pts[k][1]);
+    }
+    t.iter().map(|v| v / acc).collect()
+}
+
+/// Noise level of a densely sampled closed contour: robust scale of the
+/// normal components of the second differences `p_{k-1} - 2 p_k + p_{k+1}`
+/// (variance `6 sigma^2` for independent normal scatter sigma), so
+/// `sigma = median(|r_k|) / 0.6745 / sqrt(6)`. Corners are outliers and do not
+/// move the median; exactly collinear triples (noise-free straight pieces such
+/// as a user-set top line) are left out.
+pub fn estimate_noise(pts: &[[f64; 2]]) -> f64 {
+    let m = pts.len();
+    let mut r: Vec<f64> = (0..m)
+        .filter_map(|k| {
+            let a = pts[(k + m - 1) % m];
+            let b = pts[k];
+            let c = pts[(k + 1) % m];
+            let tx = c[0] - a[0];
+            let ty = c[1] - a[1];
+            let l = tx.hypot(ty);
+            if l == 0.0 {
+                return None;
+            }
+            let d = [a[0] - 2.0 * b[0] + c[0], a[1] - 2.0 * b[1] + c[1]];
+            Some(((d[0] * ty - d[1] * tx) / l).abs())
+        })
+        // Exactly straight runs (a user-set top line) carry no noise information.
+        .filter(|r| *r > 1e-12)
+        .collect();
+    if r.is_empty() {
+        return 0.0;
+    }
+    let mid = r.len() / 2;
+    let (_, med, _) = r.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+    *med / 0.6745 / 6f64.sqrt()
+}
+
+struct Design {
+    n: usize,
+    /// (span, weights) per data point.
+    rows: Vec<(usize, [f64; 4])>,
+    /// B^T B as a cyclic band: `btb[j][o]` = A[j][(j + o - 3) mod n].
+    btb: Vec<[f64; 7]>,
+    rhs: Mat<f64>,
+}
+
+impl Design {
+    fn new(pts: &[[f64; 2]], t: &[f64], n: usize) -> Self {
+        let mut rows = Vec::with_capacity(pts.len());
+        let mut btb = vec![[0.0; 7]; n];
+        let mut rhs = Mat::<f64>::zeros(n, 2);
+        for (p, &tk) in pts.iter().zip(t) {
+            let x = tk * n as f64;
+            let i = (x.floor() as usize).min(n - 1);
+            let w = weights(x - i as f64);
+            for r in 0..4 {
+                let a = (i + r) % n;
+                rhs[(a, 0)] += w[r] * p[0];
+                rhs[(a, 1)] += w[r] * p[1];
+                for q in 0..4 {
+                    // offset of column (i+q) relative to row (i+r): q - r in -3..3
+                    btb[a][q + 3 - r] += w[r] * w[q];
+                }
+            }
+            rows.push((i, w));
+        }
+        Design { n, rows, btb, rhs }
+    }
+
+    /// Solve the penalised normal equations for `lambda`.
+    fn solve(&self, lambda: f64) -> Result<Vec<[f64; 2]>, GeometryError> {
+        let n = self.n;
+        let mut band = self.btb.clone();
+        // D^T D for cyclic second differences: stencil 1 -4 6 -4 1.
+        let dtd = [0.0, 1.0, -4.0, 6.0, -4.0, 1.0, 0.0];
+        for row in band.iter_mut() {
+            for o in 0..7 {
+                row[o] += lambda * dtd[o];
+            }
+        }
+        let mut trip = Vec::with_capacity(7 * n);
+        for (j, row) in band.iter().enumerate() {
+            for (o, v) in row.iter().enumerate() {
+                if *v != 0.0 {
+                    let col = (j + n + o - 3) % n;
+                    trip.push(Triplet::new(j, col, *v));
+                }
+            }
+        }
+        let fail = |why: String| {
+            GeometryError::Param {
+            name: "smoothing",
+            value: format!("lambda = {lambda:e}"),
+            reason: format!("the normal equations of the spline fit are singular ({why}); use more contour points"),
+        }
+        };
+        let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
+            .map_err(|e| fail(format!("{e:?}")))?;
+        let llt = a
+            .sp_cholesky(Side::Lower)
+            .map_err(|e| fail(format!("{e:?}")))?;
+        let x = llt.solve(&self.rhs);
+        Ok((0..n).map(|j| [x[(j, 0)], x[(j, 1)]]).collect())
+    }
+
+    fn rss(&self, pts: &[[f64; 2]], coef: &[[f64; 2]]) -> f64 {
+        let n = self.n;
+        self.rows
+            .iter()
+            .zip(pts)
+            .map(|((i, w), p)| {
+                let mut s = [0.0; 2];
+                for r in 0..4 {
+                    let c = coef[(i + r) % n];
+                    s[0] += w[r] * c[0];
+                    s[1] += w[r] * c[1];
+                }
+                (s[0] - p[0]).powi(2) + (s[1] - p[1]).powi(2)
+            })
+            .sum()
+    }
+}
+
+/// Fit the smoothing spline to a closed contour (see the module doc).
+/// Errors: invalid or too small contour, self-intersection, bad parameters.
+pub fn fit_smoothing_spline(
+    contour: &Contour,
+    params: &SmoothingParams,
+) -> Result<SplineFit, GeometryError> {
+    contour.validate()?;
+    if params.points_per_knot.is_nan() || params.points_per_knot < 1.0 {
+        return Err(GeometryError::Param {
+            name: "points_per_knot",
+            value: params.points_per_knot.to_string(),
+            reason: "must be >= 1".into(),
+        });
+    }
+    if let Some(s) = params.smoothing {
+        if !(s >= 0.0 && s.is_finite()) {
+            return Err(GeometryError::Param {
+                name: "smoothing",
+                value: s.to_string(),
+                reason:
+                    "the smoothing budget (residual sum of squares, mm^2) must be finite and >= 0"
+                        .into(),
+            });
+        }
+    }
+    let c = Contour::new(contour.deduplicated().points);
+    let pts = &c.points;
+    let m = pts.len();
+    let t = chord_length_params(pts);
+    let n =
+        ((m as f64 / params.points_per_knot).round() as usize).clamp(8, params.max_knots.max(8));
+    let sigma = params
+        .sigma_mm
+        .unwrap_or_else(|| estimate_noise(pts).max(params.sigma_floor_mm));
+    let s = params.smoothing.unwrap_or(m as f64 * sigma * sigma);
+    let design = Design::new(pts, &t, n);
+
+    // Bisection on log10(lambda); lambda is relative to the data weight per span.
+    let scale = m as f64 / n as f64;
+    let (mut lo, mut hi) = (-10.0_f64, 12.0_f64);
+    let eval = |lg: f64| -> Result<(Vec<[f64; 2]>, f64), GeometryError> {
+        let coef = design.solve(scale * 10f64.powf(lg))?;
+        let rss = design.rss(pts, &coef);
+        Ok((coef, rss))
+    };
+    let mut best = eval(lo)?;
+    let mut best_lg = lo;
+    if best.1 < s {
+        let top = eval(hi)?;
+        if top.1 <= s {
+            best = top;
+            best_lg = hi;
+        } else {
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let r = eval(mid)?;
+                if r.1 <= s {
+                    lo = mid;
+                    best = r;
+                    best_lg = mid;
+                } else {
+                    hi = mid;
+                }
+                if (s - best.1).abs() <= 1e-4 * s || hi - lo < 1e-6 {
+                    break;
+                }
+            }
+        }
+    }
+    let (coef, rss) = best;
+    let spline = BSpline::from_control_points(coef);
+    let mut max_dev: f64 = 0.0;
+    let mut sum2 = 0.0;
+    for (p, &tk) in pts.iter().zip(&t) {
+        let (_, d) = spline.project_from(*p, tk);
+        max_dev = max_dev.max(d);
+        sum2 += d * d;
+    }
+    Ok(SplineFit {
+        spline,
+        lambda: scale * 10f64.powf(best_lg),
+        smoothing: s,
+        sigma_mm: sigma,
+        rss,
+        max_dev_mm: max_dev,
+        rms_dev_mm: (sum2 / m as f64).sqrt(),
+        knots: n,
+        params: t,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn circle(r: f64, m: usize) -> Contour {
+        Contour::new(
+            (0..m)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / m as f64;
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let fit = fit_smoothing_spline(&circle(3.0, 200), &SmoothingParams::default()).unwrap();
+        let s = &fit.spline;
+        let h = 1e-6;
+        for &t in &[0.013, 0.25, 0.5001, 0.97] {
+            let (a, b) = (s.eval(t - h), s.eval(t + h));
+            let d = s.deriv(t);
+            let fd = [(b[0] - a[0]) / (2.0 * h), (b[1] - a[1]) / (2.0 * h)];
+            assert!(
+                (d[0] - fd[0]).abs() < 1e-5 * d[0].hypot(d[1]),
+                "{d:?} {fd:?}"
+            );
+            let (da, db) = (s.deriv(t - h), s.deriv(t + h));
+            let dd = s.deriv2(t);
+            let fdd = (db[1] - da[1]) / (2.0 * h);
+            assert!(
+                (dd[1] - fdd).abs() < 1e-4 * dd[0].hypot(dd[1]),
+                "{dd:?} {fdd}"
+            );
+        }
+    }
+
+    #[test]
+    fn arc_length_round_trip_and_circle_figures() {
+        // Exact points on a circle, (almost) no smoothing: the spline is the circle.
+        let p = SmoothingParams {
+            smoothing: Some(1e-10),
+            ..SmoothingParams::default()
+        };
+        let fit = fit_smoothing_spline(&circle(3.0, 400), &p).unwrap();
+        assert!(fit.max_dev_mm < 1e-5, "{}", fit.max_dev_mm);
+        let s = &fit.spline;
+        let tau = std::f64::consts::TAU;
+        assert!((s.length() - tau * 3.0).abs() < 1e-4, "{}", s.length());
+        assert!(
+            (s.signed_area() - 0.5 * tau * 9.0).abs() < 1e-4,
+            "{}",
+            s.signed_area()
+        );
+        for &arc in &[0.0, 1.0, 7.5, 18.0, 20.0] {
+            let t = s.param_at_arc(arc);
+            assert!((s.arc_at(t) - arc).abs() < 1e-9, "{arc} {t}");
+        }
+        let (t, d) = s.closest([6.0, 0.0]);
+        assert!((d - 3.0).abs() < 1e-3, "{d}");
+        let p = s.eval(t);
+        assert!(p[0] > 2.99, "{p:?}");
+        assert!((s.curvature(0.3) - 1.0 / 3.0).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,148 @@
+//! Contour checks before smoothing: enough distinct finite points, no
+//! self-intersection.
+
+use super::{Contour, GeometryError};
+
+/// Minimum number of distinct contour points accepted by the spline fit.
+pub const MIN_CONTOUR_POINTS: usize = 8;
+
+impl Contour {
+    /// A copy without consecutive duplicate points (also across the closure).
+    pub fn deduplicated(&self) -> Contour {
+        let mut pts: Vec<[f64; 2]> = Vec::with_capacity(self.points.len());
+        for p in &self.points {
+            if pts.last() != Some(p) {
+                pts.push(*p);
+            }
+        }
+        while pts.len() > 1 && pts.first() == pts.last() {
+            pts.pop();
+        }
+        Contour { points: pts }
+    }
+
+    /// First pair of crossing non-adjacent segments `(i, j, point)`, if any.
+    /// Segment `k` joins points `k` and `k + 1` (cyclically).
+    ///
+    /// Sweep over segments sorted by their minimum x: each segment is tested
+    /// only against segments whose x-ranges overlap, which is near-linear for
+    /// block contours (a naive all-pairs test is O(m^2) for m ~ 5000 points).
+    pub fn self_intersection(&self) -> Option<(usize, usize, [f64; 2])> {
+        segments_cross(&self.points)
+    }
+
+    /// Check the contour for the spline fit: finite, at least
+    /// [`MIN_CONTOUR_POINTS`] distinct points, not self-intersecting
+    /// (segment indices in the error refer to the deduplicated points).
+    pub fn validate(&self) -> Result<(), GeometryError> {
+        for (index, p) in self.points.iter().enumerate() {
+            if !p[0].is_finite() || !p[1].is_finite() {
+                return Err(GeometryError::NonFinite {
+                    index,
+                    x: p[0],
+                    y: p[1],
+                });
+            }
+        }
+        let d = self.deduplicated();
+        if d.points.len() < MIN_CONTOUR_POINTS {
+            return Err(GeometryError::TooFewPoints {
+                n: d.points.len(),
+                min: MIN_CONTOUR_POINTS,
+            });
+        }
+        if let Some((i, j, at)) = segments_cross(&d.points) {
+            return Err(GeometryError::SelfIntersecting {
+                i,
+                j,
+                x: at[0],
+                y: at[1],
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Crossing of two non-adjacent segments of a closed polyline (see
+/// [`Contour::self_intersection`]). Zero-length segments are skipped.
+pub fn segments_cross(pts: &[[f64; 2]]) -> Option<(usize, usize, [f64; 2])> {
+    let m = pts.len();
+    if m < 4 {
+        return None;
+    }
+    let seg = |k: usize| (pts[k], pts[(k + 1) % m]);
+    let mut order: Vec<usize> = (0..m).filter(|&k| pts[k] != pts[(k + 1) % m]).collect();
+    let xmin = |k: usize| pts[k][0].min(pts[(k + 1) % m][0]);
+    let xmax = |k: usize| pts[k][0].max(pts[(k + 1) % m][0]);
+    order.sort_by(|&a, &b| xmin(a).total_cmp(&xmin(b)));
+    for (oi, &a) in order.iter().enumerate() {
+        let ax = xmax(a);
+        for &b in &order[oi + 1..] {
+            if xmin(b) > ax {
+                break;
+            }
+            let d = a.abs_diff(b);
+            if d <= 1 || d == m - 1 {
+                continue; // adjacent segments share a point
+            }
+            let (p, q) = seg(a);
+            let (r, s) = seg(b);
+            if let Some(x) = proper_crossing(p, q, r, s) {
+                return Some((a.min(b), a.max(b), x));
+            }
+        }
+    }
+    None
+}
+
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Intersection point of segments pq and rs if they touch or cross.
+fn proper_crossing(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> Option<[f64; 2]> {
+    if p[1].max(q[1]) < r[1].min(s[1]) || r[1].max(s[1]) < p[1].min(q[1]) {
+        return None;
+    }
+    let d1 = cross(r, s, p);
+    let d2 = cross(r, s, q);
+    let d3 = cross(p, q, r);
+    let d4 = cross(p, q, s);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        let t = d1 / (d1 - d2);
+        return Some([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+    }
+    // Collinear overlap or a vertex lying on the other segment.
+    let on = |a: [f64; 2], b: [f64; 2], c: [f64; 2], d: f64| {
+        d == 0.0
+            && c[0] >= a[0].min(b[0])
+            && c[0] <= a[0].max(b[0])
+            && c[1] >= a[1].min(b[1])
+            && c[1] <= a[1].max(b[1])
+    };
+    for (a, b, c, d) in [(r, s, p, d1), (r, s, q, d2), (p, q, r, d3), (p, q, s, d4)] {
+        if on(a, b, c, d) {
+            return Some(c);
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure_eight_is_found_square_is_not() {
+        let sq = Contour::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+        assert!(sq.self_intersection().is_none());
+        let eight = Contour {
+            points: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
+        };
+        let (i, j, at) = eight.self_intersection().unwrap();
+        assert_eq!((i, j), (0, 2));
+        assert!((at[0] - 0.5).abs() < 1e-12 && (at[1] - 0.5).abs() < 1e-12);
+    }
+}
