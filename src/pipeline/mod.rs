@@ -1,2 +1,4 @@
 //! The only place where files meet stages: read inputs, call the pure stage
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
+
+pub mod contour;

@@ -1,0 +1,1801 @@
+//! The robust photo -> contour chain (the default method).
+//!
+//! Run literally on realistic photos the chain of Section 2.5.1 is fragile:
+//! global histogram equalization stretches the dark block's few grey levels
+//! over a wide range, so sensor noise inside the block exceeds the flood
+//! tolerance of 0.01 and the flood fill stops after a few pixels; a lighting
+//! gradient moves any global threshold (here the blue minimum 0.85) across the
+//! edge; the level-0.9 iso-line of a Gaussian-blurred white mask sits inside
+//! the block edge by an amount that depends on the blur; particles stuck to
+//! the bottom and the glue layer under the mount become part of the contour.
+//! This chain keeps the paper's idea (dark block, connected region from a
+//! seed, iso-line with sub-pixel vertices) and changes each fragile step:
+//!
+//! 1. **Cheap downsampled detection, automatic seed** ([`detect_block`]): the
+//!    photo is box-averaged to at most `coarse_max_side` px; Otsu's threshold
+//!    and Otsu's threshold of the dark class (and of its dark class) are
+//!    candidate splits; for each, the dark 4-connected components that do not
+//!    touch the image border, fill at least half of their bounding box and
+//!    have a plausible aspect ratio are candidates; the darkest split
+//!    whose best component has at least 60 % of the largest candidate area
+//!    wins (this separates the block from a dark board or a dark mount).
+//!    The seed is the component's deepest point (chamfer distance maximum).
+//!    Fixes: the hand-picked seed, and lets all further work run on a region
+//!    of interest (ROI) around the block (speed).
+//! 2. **Threshold that adapts to the local lighting** ([`local_threshold`]):
+//!    a two-class (isodata / Ridler-Calvard) model in a moving window: the
+//!    threshold at each place is the mean of the local dark-class and
+//!    bright-class means, iterated three times from the global split,
+//!    computed on the coarse grid with integral images and interpolated
+//!    bilinearly. Fixes: vignetting, one-sided lighting gradients and a
+//!    different board hue or brightness move a global threshold; the local
+//!    mid-level follows them. Nothing is tuned to particular colours: both
+//!    classes are measured in the image.
+//! 3. **Connected region and hole filling** ([`fill_holes`]): the region is the
+//!    4-connected set of below-threshold pixels (of the lightly smoothed ROI)
+//!    that holds the seed; enclosed background pixels (specular spots, noise)
+//!    are filled. Fixes: holes that would add inner contours and pull the
+//!    region boundary.
+//! 4. **Top surface** ([`detect_top_surface`]): the paper sets it by hand
+//!    because the glue layer hides it. Here, over the central half of the
+//!    block's columns the mean intensity profile is taken row by row; going
+//!    up from the seed, the first row where the region covers less than half
+//!    of these columns brackets the rubber -> glue/mount transition, and the
+//!    top surface is the sub-pixel maximum of the upward brightening
+//!    (parabolic fit to the profile derivative); if a thin bright layer (the
+//!    glue) lies above, a least-squares fit of two blurred steps removes the
+//!    pull of its upper edge. The region is cut there and the contour closes
+//!    along that row; wall points within the blur zone of the glue
+//!    (2 + 2 `edge_sigma_px` px) are replaced by the wall's vertical
+//!    continuation. `--top-y` overrides the detection.
+//! 5. **Particles stuck to the bottom** ([`remove_bottom_particles`]): the
+//!    bottom profile `b(col)` (lowest region row per column) is opened with a
+//!    flat 1-D structuring element of half-width `r = particle_radius_frac x
+//!    block length` (about 1 mm on a 30 mm block). A flat opening keeps every
+//!    straight, monotone or gently curved profile exactly (a hill of
+//!    curvature radius R is lowered by at most r^2 / 2R) and removes every
+//!    downward bump narrower than 2r. Runs of columns where the opening lowered
+//!    the profile by at least `particle_min_height_px` are particles: the
+//!    region below the opened profile is removed there and the edge points
+//!    of those columns are not measured but bridged linearly between their
+//!    neighbours. Documented limits: bumps wider than 2r or flatter than
+//!    `particle_min_height_px` are kept; particles on the side walls are not
+//!    treated.
+//! 6. **Sub-pixel edge at the gradient peak** ([`refine_edges`]): the region
+//!    boundary (marching squares on the binary region, resampled to 1 px and
+//!    smoothed along the contour) only fixes where to look. Along each
+//!    outward normal the smoothed photo (Gaussian `edge_sigma_px`, bicubic
+//!    sampling) is differentiated; pass 1 takes the strongest dark-to-bright
+//!    derivative within +-`edge_search_px`, a running median along the
+//!    contour rejects outliers (print, marks); pass 2 takes the derivative
+//!    maximum within +-2 px of that on the pixel grid, along the grid axis
+//!    nearest to the normal, with a Gaussian sub-pixel fit (see
+//!    `grid_edge`: no interpolation bias). For a straight edge blurred by any
+//!    symmetric point-spread function the derivative peak is the edge itself,
+//!    independent of the two intensities (no threshold bias); smooth shading
+//!    and board texture move it by (their slope) / (curvature of the edge
+//!    derivative), about 0.1 px for a 4 % texture next to the edge. The
+//!    offsets along the normals are smoothed with a Gaussian of
+//!    `offset_smoothing_px` along the contour (noise).
+//!    Fixes: the 0.9-level bias of the paper chain, pixel staircase, noise.
+
+use super::draw;
+use super::{
+    gaussian, luma, marching_squares, signed_area_image, ContourError, ContourOutput,
+    ContourParams, GrayF32, PixelContour,
+};
+use image::{GrayImage, RgbImage};
+use std::time::Instant;
+
+/// Parameters of the robust chain (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobustParams {
+    /// Longest side of the downsampled image used for detection, px.
+    pub coarse_max_side: u32,
+    /// Window radius of the local two-class threshold as a fraction of the
+    /// block's smaller bounding-box side.
+    pub window_frac: f64,
+    /// Standard deviation of the smoothing before thresholding and edge
+    /// placement, px.
+    pub edge_sigma_px: f32,
+    /// Half-width of the first (coarse) edge search along the normal, px.
+    pub edge_search_px: f64,
+    /// Half-width of the flat opening that removes bottom particles, as a
+    /// fraction of the block's horizontal extent.
+    pub particle_radius_frac: f64,
+    /// Minimal height of a bump (px) to be treated as a particle.
+    pub particle_min_height_px: f64,
+    /// Standard deviation (in contour vertices, ~px) of the smoothing of the
+    /// edge offsets along the contour.
+    pub offset_smoothing_px: f64,
+}
+
+impl Default for RobustParams {
+    fn default() -> Self {
+        RobustParams {
+            coarse_max_side: 640,
+            window_frac: 0.35,
+            edge_sigma_px: 1.0,
+            edge_search_px: 5.0,
+            particle_radius_frac: 1.0 / 30.0,
+            particle_min_height_px: 2.0,
+            offset_smoothing_px: 1.5,
+        }
+    }
+}
+
+/// Result of the downsampled detection ([`detect_block`]).
+#[derive(Debug, Clone)]
+pub struct BlockDetection {
+    /// Automatic seed (deepest point of the block), full-resolution `(col, row)`.
+    pub seed_px: [f64; 2],
+    /// Bounding box of the detected block, full resolution `[c0, r0, c1, r1]`.
+    pub bbox_px: [u32; 4],
+    /// Downsampling factor.
+    pub factor: u32,
+    /// Global split used (grey value in [0, 1]).
+    pub threshold: f32,
+    /// Downsampled grey image.
+    pub coarse: GrayF32,
+    /// Block component on the downsampled grid (255 inside).
+    pub coarse_mask: GrayImage,
+}
+
+fn no_block(reason: impl Into<String>) -> ContourError {
+    ContourError::NoBlock {
+        reason: reason.into(),
+    }
+}
+
+/// Box-average the luma of `img` by `f` x `f` blocks.
+fn downsample(img: &RgbImage, f: u32) -> GrayF32 {
+    let (w, h) = img.dimensions();
+    let (cw, ch) = (w.div_ceil(f), h.div_ceil(f));
+    let mut sum = vec![0f32; (cw * ch) as usize];
+    let mut cnt = vec![0u32; (cw * ch) as usize];
+    let raw = img.as_raw();
+    for y in 0..h {
+        let base = ((y / f) * cw) as usize;
+        let row = &raw[(y * w * 3) as usize..((y + 1) * w * 3) as usize];
+        for (x, p) in row.chunks_exact(3).enumerate() {
+            let i = base + x / f as usize;
+            sum[i] += 0.2125 * p[0] as f32 + 0.7154 * p[1] as f32 + 0.0721 * p[2] as f32;
+            cnt[i] += 1;
+        }
+    }
+    let data = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &n)| s / (255.0 * n.max(1) as f32))
+        .collect();
+    GrayF32::from_raw(cw, ch, data).expect("size matches")
+}
+
+/// Otsu's threshold of the values `< below` in `[0, 1]` (256 bins); `None`
+/// if fewer than two distinct bins are populated.
+fn otsu(values: &[f32], below: f32) -> Option<f32> {
+    let mut hist = [0f64; 256];
+    let mut n = 0f64;
+    for &v in values {
+        if v < below {
+            hist[((v.clamp(0.0, 1.0) * 255.0) as usize).min(255)] += 1.0;
+            n += 1.0;
+        }
+    }
+    if n < 2.0 || hist.iter().filter(|&&c| c > 0.0).count() < 2 {
+        return None;
+    }
+    let total: f64 = hist.iter().enumerate().map(|(i, &c)| i as f64 * c).sum();
+    let (mut wb, mut sb, mut best, mut best_t) = (0f64, 0f64, -1f64, 0usize);
+    for (t, &c) in hist.iter().enumerate() {
+        wb += c;
+        if wb == 0.0 {
+            continue;
+        }
+        let wf = n - wb;
+        if wf == 0.0 {
+            break;
+        }
+        sb += t as f64 * c;
+        let mb = sb / wb;
+        let mf = (total - sb) / wf;
+        let between = wb * wf * (mb - mf) * (mb - mf);
+        if between > best {
+            best = between;
+            best_t = t;
+        }
+    }
+    // Class "dark" = bins <= best_t: split at the upper edge of that bin.
+    Some((best_t as f32 + 1.0) / 255.0)
+}
+
+/// Per component: area, bbox `[c0, r0, c1, r1]`, touches the image border.
+type ComponentStats = (usize, [usize; 4], bool);
+
+/// 4-connected components of `mask` (true = foreground). Returns labels
+/// (0 = background, k >= 1) and the stats of label k at index k - 1.
+fn components(mask: &[bool], w: usize, h: usize) -> (Vec<u32>, Vec<ComponentStats>) {
+    let mut lab = vec![0u32; w * h];
+    let mut stats = Vec::new();
+    let mut stack = Vec::new();
+    for start in 0..w * h {
+        if !mask[start] || lab[start] != 0 {
+            continue;
+        }
+        let id = stats.len() as u32 + 1;
+        let mut area = 0;
+        let mut bb = [usize::MAX, usize::MAX, 0, 0];
+        lab[start] = id;
+        stack.push(start);
+        while let Some(i) = stack.pop() {
+            let (c, r) = (i % w, i / w);
+            area += 1;
+            bb[0] = bb[0].min(c);
+            bb[1] = bb[1].min(r);
+            bb[2] = bb[2].max(c);
+            bb[3] = bb[3].max(r);
+            let mut push = |j: usize| {
+                if mask[j] && lab[j] == 0 {
+                    lab[j] = id;
+                    stack.push(j);
+                }
+            };
+            if c > 0 {
+                push(i - 1);
+            }
+            if c + 1 < w {
+                push(i + 1);
+            }
+            if r > 0 {
+                push(i - w);
+            }
+            if r + 1 < h {
+                push(i + w);
+            }
+        }
+        let border = bb[0] == 0 || bb[1] == 0 || bb[2] == w - 1 || bb[3] == h - 1;
+        stats.push((area, bb, border));
+    }
+    (lab, stats)
+}
+
+/// Fill the holes of a binary mask: background pixels (4-connected) that
+/// cannot be reached from the image border become foreground. Pure; 255 =
+/// foreground.
+pub fn fill_holes(mask: &GrayImage) -> GrayImage {
+    let (w, h) = mask.dimensions();
+    let mut m: Vec<bool> = mask.as_raw().iter().map(|&v| v > 0).collect();
+    fill_holes_bool(&mut m, w as usize, h as usize);
+    to_gray_image(&m, w, h)
+}
+
+fn to_gray_image(m: &[bool], w: u32, h: u32) -> GrayImage {
+    GrayImage::from_raw(w, h, m.iter().map(|&b| if b { 255 } else { 0 }).collect())
+        .expect("size matches")
+}
+
+fn fill_holes_bool(m: &mut [bool], w: usize, h: usize) {
+    let mut reached = vec![false; w * h];
+    let mut stack = Vec::new();
+    for c in 0..w {
+        for r in [0, h - 1] {
+            let i = r * w + c;
+            if !m[i] && !reached[i] {
+                reached[i] = true;
+                stack.push(i);
+            }
+        }
+    }
+    for r in 0..h {
+        for c in [0, w - 1] {
+            let i = r * w + c;
+            if !m[i] && !reached[i] {
+                reached[i] = true;
+                stack.push(i);
+            }
+        }
+    }
+    while let Some(i) = stack.pop() {
+        let (c, r) = (i % w, i / w);
+        let mut go = |j: usize| {
+            if !m[j] && !reached[j] {
+                reached[j] = true;
+                stack.push(j);
+            }
+        };
+        if c > 0 {
+            go(i - 1);
+        }
+        if c + 1 < w {
+            go(i + 1);
+        }
+        if r > 0 {
+            go(i - w);
+        }
+        if r + 1 < h {
+            go(i + w);
+        }
+    }
+    for (v, &rch) in m.iter_mut().zip(&reached) {
+        if !rch {
+            *v = true;
+        }
+    }
+}
+
+/// Keep only the 4-connected component of `m` containing `seed`.
+fn keep_component(m: &mut [bool], w: usize, h: usize, seed: usize) {
+    let mut keep = vec![false; w * h];
+    if !m[seed] {
+        m.iter_mut().for_each(|v| *v = false);
+        return;
+    }
+    let mut stack = vec![seed];
+    keep[seed] = true;
+    while let Some(i) = stack.pop() {
+        let (c, r) = (i % w, i / w);
+        let mut go = |j: usize| {
+            if m[j] && !keep[j] {
+                keep[j] = true;
+                stack.push(j);
+            }
+        };
+        if c > 0 {
+            go(i - 1);
+        }
+        if c + 1 < w {
+            go(i + 1);
+        }
+        if r > 0 {
+            go(i - w);
+        }
+        if r + 1 < h {
+            go(i + w);
+        }
+    }
+    m.copy_from_slice(&keep);
+}
+
+/// Downsampled block detection and automatic seed (step 1 of the module
+/// documentation). Errors: all-black image, no contrast, no compact dark
+/// region away from the image border.
+pub fn detect_block(
+    img: &RgbImage,
+    p: &super::RobustParams,
+) -> Result<BlockDetection, ContourError> {
+    let (w, h) = img.dimensions();
+    if w < 16 || h < 16 {
+        return Err(no_block(format!("the image is only {w} x {h} px")));
+    }
+    let f = w.max(h).div_ceil(p.coarse_max_side.max(64)).max(1);
+    let coarse = downsample(img, f);
+    let (cw, ch) = (coarse.width() as usize, coarse.height() as usize);
+    let vals = coarse.as_raw();
+    let max = vals.iter().cloned().fold(0f32, f32::max);
+    if max < 0.03 {
+        return Err(ContourError::AllBlack { max: max as f64 });
+    }
+    let mut sorted = vals.clone();
+    sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let (p1, p99) = (sorted[sorted.len() / 100], sorted[sorted.len() * 99 / 100]);
+    if p99 - p1 < 0.03 {
+        return Err(no_block(format!(
+            "the image has no contrast (1st to 99th percentile grey {p1:.3} to {p99:.3})"
+        )));
+    }
+    let mut thresholds = Vec::new();
+    let mut below = 2.0f32;
+    for _ in 0..3 {
+        match otsu(vals, below) {
+            Some(t) if t < below => {
+                thresholds.push(t);
+                below = t;
+            }
+            _ => break,
+        }
+    }
+    // Per threshold: the best compact component not touching the border.
+    let min_area = (0.002 * (cw * ch) as f64).max(16.0) as usize;
+    let mut cands: Vec<(f32, usize, Vec<bool>, [usize; 4])> = Vec::new();
+    for &t in &thresholds {
+        let mask: Vec<bool> = vals.iter().map(|&v| v < t).collect();
+        let (lab, stats) = components(&mask, cw, ch);
+        let mut order: Vec<usize> = (0..stats.len())
+            .filter(|&k| !stats[k].2 && stats[k].0 >= min_area)
+            .collect();
+        order.sort_by(|&a, &b| stats[b].0.cmp(&stats[a].0));
+        let mut best: Option<(usize, Vec<bool>, [usize; 4])> = None;
+        for &k in order.iter().take(3) {
+            let bb = stats[k].1;
+            let (bw, bh) = (bb[2] - bb[0] + 1, bb[3] - bb[1] + 1);
+            let aspect = bw as f64 / bh as f64;
+            if !(0.1..=20.0).contains(&aspect) {
+                continue;
+            }
+            // Component with its holes filled, inside its bbox (+1 px frame).
+            let (fw, fh) = (bw + 2, bh + 2);
+            let mut sub = vec![false; fw * fh];
+            for r in bb[1]..=bb[3] {
+                for c in bb[0]..=bb[2] {
+                    sub[(r - bb[1] + 1) * fw + (c - bb[0] + 1)] = lab[r * cw + c] == k as u32 + 1;
+                }
+            }
+            fill_holes_bool(&mut sub, fw, fh);
+            let filled = sub.iter().filter(|&&b| b).count();
+            if (filled as f64) < 0.5 * (bw * bh) as f64 {
+                continue;
+            }
+            if best.as_ref().map(|b| filled > b.0).unwrap_or(true) {
+                best = Some((filled, sub, bb));
+            }
+        }
+        if let Some((a, sub, bb)) = best {
+            cands.push((t, a, sub, bb));
+        }
+    }
+    let max_area = cands.iter().map(|c| c.1).max().ok_or_else(|| {
+        no_block(format!(
+            "no compact dark region away from the image border (grey splits tried: {})",
+            thresholds
+                .iter()
+                .map(|t| format!("{t:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })?;
+    cands.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+    let chosen = cands
+        .into_iter()
+        .find(|c| c.1 as f64 >= 0.6 * max_area as f64)
+        .expect("the largest candidate qualifies");
+    let (threshold, _, sub, bb) = chosen;
+    let (fw, fh) = (bb[2] - bb[0] + 3, bb[3] - bb[1] + 3);
+    // Deepest point by a 3-4 chamfer distance transform.
+    let big = u32::MAX / 4;
+    let mut d: Vec<u32> = sub.iter().map(|&b| if b { big } else { 0 }).collect();
+    for r in 1..fh - 1 {
+        for c in 1..fw - 1 {
+            let i = r * fw + c;
+            if d[i] > 0 {
+                let v = (d[i - 1] + 3)
+                    .min(d[i - fw] + 3)
+                    .min(d[i - fw - 1] + 4)
+                    .min(d[i - fw + 1] + 4);
+                d[i] = d[i].min(v);
+            }
+        }
+    }
+    for r in (1..fh - 1).rev() {
+        for c in (1..fw - 1).rev() {
+            let i = r * fw + c;
+            if d[i] > 0 {
+                let v = (d[i + 1] + 3)
+                    .min(d[i + fw] + 3)
+                    .min(d[i + fw + 1] + 4)
+                    .min(d[i + fw - 1] + 4);
+                d[i] = d[i].min(v);
+            }
+        }
+    }
+    let (imax, _) = d
+        .iter()
+        .enumerate()
+        .max_by_key(|(i, &v)| (v, std::cmp::Reverse(*i)))
+        .expect("non-empty");
+    let (sc, sr) = (imax % fw + bb[0] - 1, imax / fw + bb[1] - 1);
+    let seed_px = [
+        ((sc as f64 + 0.5) * f as f64 - 0.5).min(w as f64 - 1.0),
+        ((sr as f64 + 0.5) * f as f64 - 0.5).min(h as f64 - 1.0),
+    ];
+    let mut coarse_mask = GrayImage::new(cw as u32, ch as u32);
+    for r in 0..fh - 2 {
+        for c in 0..fw - 2 {
+            if sub[(r + 1) * fw + c + 1] {
+                coarse_mask.put_pixel((c + bb[0]) as u32, (r + bb[1]) as u32, image::Luma([255]));
+            }
+        }
+    }
+    let fu = f as usize;
+    let bbox_px = [
+        (bb[0] * fu) as u32,
+        (bb[1] * fu) as u32,
+        (((bb[2] + 1) * fu).min(w as usize) - 1) as u32,
+        (((bb[3] + 1) * fu).min(h as usize) - 1) as u32,
+    ];
+    Ok(BlockDetection {
+        seed_px,
+        bbox_px,
+        factor: f,
+        threshold,
+        coarse,
+        coarse_mask,
+    })
+}
+
+/// Local two-class threshold field (step 2): starting from the scalar
+/// `initial`, `iterations` times: split the pixels at the current field, take
+/// the dark-class and bright-class means over the `(2 radius + 1)^2` window
+/// (integral images) and set the field to their mid-level where both classes
+/// hold at least 10 % of the window; elsewhere the field keeps its value.
+pub fn local_threshold(gray: &GrayF32, initial: f32, radius: u32, iterations: u32) -> GrayF32 {
+    let (w, h) = gray.dimensions();
+    let (wu, hu) = (w as usize, h as usize);
+    let v = gray.as_raw();
+    let mut t = vec![initial; wu * hu];
+    let stride = wu + 1;
+    let mut sd = vec![0f64; stride * (hu + 1)];
+    let mut nd = vec![0f64; stride * (hu + 1)];
+    let mut sa = vec![0f64; stride * (hu + 1)];
+    let mut na = vec![0f64; stride * (hu + 1)];
+    let rad = radius as usize;
+    for _ in 0..iterations {
+        for r in 0..hu {
+            let (mut rsd, mut rnd, mut rsa, mut rna) = (0f64, 0f64, 0f64, 0f64);
+            for c in 0..wu {
+                let i = r * wu + c;
+                if v[i] < t[i] {
+                    rsd += v[i] as f64;
+                    rnd += 1.0;
+                } else {
+                    rsa += v[i] as f64;
+                    rna += 1.0;
+                }
+                let j = (r + 1) * stride + c + 1;
+                sd[j] = sd[j - stride] + rsd;
+                nd[j] = nd[j - stride] + rnd;
+                sa[j] = sa[j - stride] + rsa;
+                na[j] = na[j - stride] + rna;
+            }
+        }
+        let rect = |a: &[f64], c0: usize, r0: usize, c1: usize, r1: usize| {
+            a[r1 * stride + c1] - a[r0 * stride + c1] - a[r1 * stride + c0] + a[r0 * stride + c0]
+        };
+        let mut next = t.clone();
+        for r in 0..hu {
+            let (r0, r1) = (r.saturating_sub(rad), (r + rad + 1).min(hu));
+            for c in 0..wu {
+                let (c0, c1) = (c.saturating_sub(rad), (c + rad + 1).min(wu));
+                let area = ((r1 - r0) * (c1 - c0)) as f64;
+                let n_d = rect(&nd, c0, r0, c1, r1);
+                let n_a = rect(&na, c0, r0, c1, r1);
+                if n_d >= 0.1 * area && n_a >= 0.1 * area {
+                    let md = rect(&sd, c0, r0, c1, r1) / n_d;
+                    let ma = rect(&sa, c0, r0, c1, r1) / n_a;
+                    next[r * wu + c] = (0.5 * (md + ma)) as f32;
+                }
+            }
+        }
+        t = next;
+    }
+    GrayF32::from_raw(w, h, t).expect("size matches")
+}
+
+/// Standard normal cdf (Abramowitz-Stegun 7.1.26, |error| < 1.5e-7).
+fn phi(z: f64) -> f64 {
+    let x = z / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let y = 1.0
+        - (((((1.061405429 * t - 1.453152027) * t) + 1.421413741) * t - 0.284496736) * t
+            + 0.254829592)
+            * t
+            * (-x * x).exp();
+    0.5 * (1.0 + if x >= 0.0 { y } else { -y })
+}
+
+/// Least-squares fit (Levenberg-Marquardt) of a row profile `prof` over the
+/// rows `lo..=hi` by two blurred steps, mount level `M` above `e2`, glue level
+/// `G` between `e2` and `e1`, rubber level `R` below `e1`:
+/// `P(r) = M + (G - M) Phi((r - e2)/s) + (R - G) Phi((r - e1)/s)`.
+/// Returns `e1` (the rubber/glue boundary), or `None` if the fit does not
+/// settle on a plausible solution.
+fn fit_two_edges(prof: &[f64], lo: usize, hi: usize, e1: f64, e2: f64) -> Option<f64> {
+    let rows: Vec<usize> = (lo..=hi).collect();
+    if rows.len() < 8 {
+        return None;
+    }
+    let at = |r: f64| prof[(r.round().max(lo as f64).min(hi as f64)) as usize];
+    let g0 = (e2.ceil() as usize..=e1.floor() as usize)
+        .map(|r| prof[r.clamp(lo, hi)])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut x = [at(e2 - 4.0), g0, at(e1 + 5.0), e1, e2, 1.0];
+    let model = |x: &[f64; 6], r: f64| {
+        x[0] + (x[1] - x[0]) * phi((r - x[4]) / x[5]) + (x[2] - x[1]) * phi((r - x[3]) / x[5])
+    };
+    let cost = |x: &[f64; 6]| {
+        rows.iter()
+            .map(|&r| (prof[r] - model(x, r as f64)).powi(2))
+            .sum::<f64>()
+    };
+    let mut c = cost(&x);
+    let mut lambda = 1e-2;
+    for _ in 0..60 {
+        let mut jtj = nalgebra::SMatrix::<f64, 6, 6>::zeros();
+        let mut jtr = nalgebra::SVector::<f64, 6>::zeros();
+        for &r in &rows {
+            let res = prof[r] - model(&x, r as f64);
+            let mut j = nalgebra::SVector::<f64, 6>::zeros();
+            for k in 0..6 {
+                let h = 1e-6 * x[k].abs().max(1e-3);
+                let mut xp = x;
+                xp[k] += h;
+                j[k] = (model(&xp, r as f64) - model(&x, r as f64)) / h;
+            }
+            jtj += j * j.transpose();
+            jtr += j * res;
+        }
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut a = jtj;
+            for k in 0..6 {
+                a[(k, k)] *= 1.0 + lambda;
+                a[(k, k)] += 1e-12;
+            }
+            let Some(dx) = a.lu().solve(&jtr) else { break };
+            let mut xn = x;
+            for k in 0..6 {
+                xn[k] += dx[k];
+            }
+            xn[5] = xn[5].clamp(0.2, 6.0);
+            let cn = cost(&xn);
+            if cn < c {
+                let done = (c - cn) < 1e-14 * (1.0 + c);
+                x = xn;
+                c = cn;
+                lambda = (lambda * 0.3).max(1e-9);
+                improved = !done;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let ok = x[4] < x[3] && (x[3] - e1).abs() < 3.0 && x[5] < 5.0 && x[1] > x[2];
+    ok.then_some(x[3])
+}
+
+/// Top surface row (step 4) in the coordinates of `gray`/`mask`: `seed` is
+/// a point inside the block. The row profile is the mean of `gray` over the
+/// central half of the region's columns (averaging over hundreds of columns
+/// removes the noise, so `gray` need not be smoothed). The top is bracketed
+/// where the region covers less than half of those columns, then placed at
+/// the maximum of the upward brightening `P(r-1) - P(r+1)` with a parabolic
+/// fit. When a thin bright layer (glue) lies above, its upper edge is within
+/// a few blur widths and pulls that maximum down; then the rubber/glue edge
+/// is taken from a least-squares fit of two blurred steps (rubber -> glue
+/// -> mount) to the profile, which removes that bias. Returns `None` if the
+/// region has no columns.
+pub fn detect_top_surface(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Option<f64> {
+    let (w, h) = mask.dimensions();
+    let m = mask.as_raw();
+    let (mut c0, mut c1) = (u32::MAX, 0u32);
+    for r in 0..h {
+        for c in 0..w {
+            if m[(r * w + c) as usize] > 0 {
+                c0 = c0.min(c);
+                c1 = c1.max(c);
+            }
+        }
+    }
+    if c0 > c1 {
+        return None;
+    }
+    let span = c1 - c0;
+    let (a, b) = (c0 + span / 4, c1 - span / 4);
+    if b <= a {
+        return None;
+    }
+    let ncols = (b - a + 1) as f64;
+    let s = gray.as_raw();
+    let profile: Vec<f64> = (0..h)
+        .map(|r| (a..=b).map(|c| s[(r * w + c) as usize] as f64).sum::<f64>() / ncols)
+        .collect();
+    let cover =
+        |r: u32| -> f64 { (a..=b).filter(|&c| m[(r * w + c) as usize] > 0).count() as f64 / ncols };
+    let mut r1 = 0i64;
+    let mut r = seed.1.min(h - 1) as i64;
+    while r >= 0 {
+        if cover(r as u32) < 0.5 {
+            r1 = r;
+            break;
+        }
+        r -= 1;
+    }
+    let hi_lim = h as i64 - 2;
+    let lo = (r1 - 6).max(1);
+    let hi = (r1 + 6).min(hi_lim);
+    if hi < lo {
+        return Some(r1 as f64 + 0.5);
+    }
+    let dd = |r: i64| profile[(r - 1) as usize] - profile[(r + 1) as usize];
+    let mut best = lo;
+    for r in lo..=hi {
+        if dd(r) > dd(best) {
+            best = r;
+        }
+    }
+    if dd(best) <= 0.0 {
+        return Some(r1 as f64 + 0.5);
+    }
+    let mut t = best as f64;
+    if best > 1 && best < hi_lim {
+        let (ym, y0, yp) = (dd(best - 1), dd(best), dd(best + 1));
+        let den = ym - 2.0 * y0 + yp;
+        if den < 0.0 {
+            t += (0.5 * (ym - yp) / den).clamp(-0.5, 0.5);
+        }
+    }
+    // A darkening-upward edge (glue -> mount) close above?
+    let up_lo = (best - 14).max(1);
+    let mut e2 = None;
+    for r in up_lo..best {
+        if dd(r) < 0.0 && e2.map(|q: i64| dd(r) < dd(q)).unwrap_or(true) {
+            e2 = Some(r);
+        }
+    }
+    if let Some(q) = e2 {
+        if -dd(q) > 0.2 * dd(best) {
+            let lo = (q - 6).max(0) as usize;
+            let hi = ((best + 7).min(h as i64 - 1)) as usize;
+            if let Some(e1) = fit_two_edges(&profile, lo, hi, t, q as f64) {
+                return Some(e1);
+            }
+        }
+    }
+    Some(t)
+}
+
+/// Remove particles stuck to the bottom (step 5): flat 1-D opening of the
+/// bottom profile with half-width `radius_px`; bumps lowered by at least
+/// `min_height_px` are cut off. Returns the cleaned mask and, per column, whether
+/// the column's bottom edge was occluded by a particle (with a 2 px margin).
+pub fn remove_bottom_particles(
+    mask: &GrayImage,
+    radius_px: usize,
+    min_height_px: f64,
+) -> (GrayImage, Vec<bool>) {
+    let (w, h) = mask.dimensions();
+    let (wu, hu) = (w as usize, h as usize);
+    let m = mask.as_raw();
+    let mut bottom = vec![-1i64; wu];
+    for r in 0..hu {
+        for c in 0..wu {
+            if m[r * wu + c] > 0 {
+                bottom[c] = r as i64;
+            }
+        }
+    }
+    let cols: Vec<usize> = (0..wu).filter(|&c| bottom[c] >= 0).collect();
+    let mut out = mask.clone();
+    let mut occluded = vec![false; wu];
+    if cols.is_empty() {
+        return (out, occluded);
+    }
+    let (ca, cb) = (cols[0], *cols.last().expect("non-empty"));
+    let n = cb - ca + 1;
+    // Columns without region inside [ca, cb] act as very high (removed) values.
+    let prof: Vec<i64> = (ca..=cb).map(|c| bottom[c].max(-1)).collect();
+    let rad = radius_px.max(1);
+    let ero: Vec<i64> = (0..n)
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(rad), (i + rad).min(n - 1));
+            *prof[lo..=hi].iter().min().expect("non-empty")
+        })
+        .collect();
+    let opened: Vec<i64> = (0..n)
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(rad), (i + rad).min(n - 1));
+            *ero[lo..=hi].iter().max().expect("non-empty")
+        })
+        .collect();
+    let diff: Vec<i64> = (0..n).map(|i| prof[i] - opened[i]).collect();
+    let mut i = 0;
+    let o = out.as_mut();
+    while i < n {
+        if diff[i] <= 0 {
+            i += 1;
+            continue;
+        }
+        let s = i;
+        while i < n && diff[i] > 0 {
+            i += 1;
+        }
+        let e = i; // run [s, e)
+        let peak = diff[s..e].iter().max().copied().unwrap_or(0);
+        if (peak as f64) < min_height_px {
+            continue;
+        }
+        for (k, &op) in opened.iter().enumerate().take(e).skip(s) {
+            let c = ca + k;
+            for r in (op + 1).max(0) as usize..hu {
+                o[r * wu + c] = 0;
+            }
+        }
+        let (o0, o1) = ((ca + s).saturating_sub(2), (ca + e + 2).min(wu));
+        occluded[o0..o1].iter_mut().for_each(|v| *v = true);
+    }
+    (out, occluded)
+}
+
+/// Keys cubic convolution weights (a = -0.5) for offsets -1, 0, 1, 2.
+#[inline]
+fn keys(t: f64) -> [f64; 4] {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    [
+        -0.5 * t3 + t2 - 0.5 * t,
+        1.5 * t3 - 2.5 * t2 + 1.0,
+        -1.5 * t3 + 2.0 * t2 + 0.5 * t,
+        0.5 * t3 - 0.5 * t2,
+    ]
+}
+
+/// Bicubic sample of `img` at `(x, y)` = `(column, row)`, edges clamped.
+fn sample(img: &GrayF32, x: f64, y: f64) -> f64 {
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (wx, wy) = (keys(x - x0), keys(y - y0));
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    let s = img.as_raw();
+    let mut acc = 0.0;
+    for (j, wyj) in wy.iter().enumerate() {
+        let yy = (y0 - 1 + j as i64).clamp(0, h - 1);
+        let row = (yy * w) as usize;
+        let mut ra = 0.0;
+        for (i, wxi) in wx.iter().enumerate() {
+            let xx = (x0 - 1 + i as i64).clamp(0, w - 1);
+            ra += wxi * s[row + xx as usize] as f64;
+        }
+        acc += wyj * ra;
+    }
+    acc
+}
+
+/// Strongest dark-to-bright derivative along `p + t n` for `t` in
+/// `[t_lo, t_hi]` at spacing `dt` (central difference over 1 px), with a
+/// parabolic sub-sample fit. Returns `(t, derivative, at_window_edge)`.
+fn peak_along(
+    img: &GrayF32,
+    p: [f64; 2],
+    n: [f64; 2],
+    t_lo: f64,
+    t_hi: f64,
+    dt: f64,
+) -> Option<(f64, f64, bool)> {
+    let k = ((t_hi - t_lo) / dt).round() as usize;
+    if k < 2 {
+        return None;
+    }
+    let at = |t: f64| sample(img, p[0] + t * n[0], p[1] + t * n[1]);
+    let d: Vec<f64> = (0..=k)
+        .map(|j| {
+            let t = t_lo + j as f64 * dt;
+            at(t + 0.5) - at(t - 0.5)
+        })
+        .collect();
+    let (mut jb, mut db) = (0usize, f64::NEG_INFINITY);
+    for (j, &v) in d.iter().enumerate() {
+        if v > db {
+            db = v;
+            jb = j;
+        }
+    }
+    if db <= 0.0 {
+        return None;
+    }
+    let edge = jb == 0 || jb == k;
+    let mut t = t_lo + jb as f64 * dt;
+    if !edge {
+        let (ym, y0, yp) = (d[jb - 1], d[jb], d[jb + 1]);
+        let den = ym - 2.0 * y0 + yp;
+        if den < 0.0 {
+            t += (0.5 * (ym - yp) / den).clamp(-0.5, 0.5) * dt;
+        }
+    }
+    Some((t, db, edge))
+}
+
+/// Sub-pixel edge on the pixel grid: along the grid axis closest to the
+/// outward normal `n`, through the pixel nearest to `p`, the dark-to-bright
+/// central difference `D_k = I_{k+1} - I_{k-1}` is evaluated at the pixel
+/// centres within +-2 px; its maximum is refined by fitting a Gaussian
+/// (a parabola to `ln D`; a plain parabola if a value is not positive).
+/// Sampling on the grid avoids the phase-dependent bias of interpolating the
+/// image between pixels (up to 0.06 px with bicubic interpolation at a blur
+/// of 0.8 px); the derivative of a blurred edge is close to a Gaussian, so
+/// the Gaussian fit is unbiased to < 0.005 px for a straight edge blurred by
+/// 0.5 px or more. For a straight edge the derivative along any direction
+/// that crosses it peaks on the edge, so scanning along the axis instead of
+/// the normal costs nothing.
+fn grid_edge(img: &GrayF32, p: [f64; 2], n: [f64; 2]) -> Option<[f64; 2]> {
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    let s = img.as_raw();
+    let vertical = n[1].abs() >= n[0].abs();
+    let (line, pos, len, sign) = if vertical {
+        (p[0].round() as i64, p[1].round() as i64, h, n[1].signum())
+    } else {
+        (p[1].round() as i64, p[0].round() as i64, w, n[0].signum())
+    };
+    let lim = if vertical { w } else { h };
+    if line < 0 || line >= lim || pos - 3 < 0 || pos + 3 >= len {
+        return None;
+    }
+    let at = |k: i64| -> f64 {
+        if vertical {
+            s[(k * w + line) as usize] as f64
+        } else {
+            s[(line * w + k) as usize] as f64
+        }
+    };
+    let d = |k: i64| sign * (at(k + 1) - at(k - 1));
+    let mut best = pos - 2;
+    for k in pos - 2..=pos + 2 {
+        if d(k) > d(best) {
+            best = k;
+        }
+    }
+    let (ym, y0, yp) = (d(best - 1), d(best), d(best + 1));
+    if y0 <= 0.0 || ym > y0 || yp > y0 {
+        return None;
+    }
+    let delta = if ym > 0.0 && yp > 0.0 {
+        let (lm, l0, lp) = (ym.ln(), y0.ln(), yp.ln());
+        let den = lm - 2.0 * l0 + lp;
+        if den < 0.0 {
+            0.5 * (lm - lp) / den
+        } else {
+            0.0
+        }
+    } else {
+        let den = ym - 2.0 * y0 + yp;
+        if den < 0.0 {
+            0.5 * (ym - yp) / den
+        } else {
+            0.0
+        }
+    };
+    let e = best as f64 + delta.clamp(-0.5, 0.5);
+    Some(if vertical {
+        [line as f64, e]
+    } else {
+        [e, line as f64]
+    })
+}
+
+/// Circular Gaussian smoothing of a closed polyline's vertices.
+fn smooth_closed(pts: &[[f64; 2]], sigma: f64) -> Vec<[f64; 2]> {
+    let n = pts.len();
+    let r = (3.0 * sigma).ceil() as i64;
+    let k: Vec<f64> = (-r..=r)
+        .map(|i| (-(i * i) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let ks: f64 = k.iter().sum();
+    (0..n as i64)
+        .map(|i| {
+            let mut s = [0.0, 0.0];
+            for (j, kv) in k.iter().enumerate() {
+                let q = pts[(i + j as i64 - r).rem_euclid(n as i64) as usize];
+                s[0] += kv * q[0];
+                s[1] += kv * q[1];
+            }
+            [s[0] / ks, s[1] / ks]
+        })
+        .collect()
+}
+
+/// Resample a closed polyline at (about) equal arc-length spacing `step`.
+fn resample_closed(pts: &[[f64; 2]], step: f64) -> Vec<[f64; 2]> {
+    let n = pts.len();
+    let seg = |i: usize| {
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+    };
+    let total: f64 = (0..n).map(seg).sum();
+    let m = ((total / step).round() as usize).max(3);
+    let ds = total / m as f64;
+    let mut out = Vec::with_capacity(m);
+    let (mut i, mut acc) = (0usize, 0.0);
+    let mut l = seg(0);
+    for k in 0..m {
+        let s = k as f64 * ds;
+        while acc + l < s && i < n - 1 {
+            acc += l;
+            i += 1;
+            l = seg(i);
+        }
+        let t = if l > 0.0 {
+            ((s - acc) / l).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        out.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+    }
+    out
+}
+
+/// Sub-pixel edge placement (step 6) for a closed, world-CCW polyline `base`
+/// in the coordinates of `smoothed`: returns the refined points and, per
+/// point, whether it was measured (`false`: bridged from its neighbours).
+/// `occluded(p, n)` tells which base points must not be measured.
+pub fn refine_edges(
+    smoothed: &GrayF32,
+    base: &[[f64; 2]],
+    search_px: f64,
+    offset_smoothing: f64,
+    occluded: &dyn Fn([f64; 2], [f64; 2]) -> bool,
+) -> (Vec<[f64; 2]>, Vec<bool>) {
+    let n = base.len();
+    let normals: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let a = base[(i + n - 1) % n];
+            let b = base[(i + 1) % n];
+            let (tc, tr) = (b[0] - a[0], b[1] - a[1]);
+            let l = (tc * tc + tr * tr).sqrt().max(1e-12);
+            // Outward normal of a world-CCW contour in image coordinates.
+            [-tr / l, tc / l]
+        })
+        .collect();
+    // Pass 1: strongest dark-to-bright derivative in +-search.
+    let mut t1 = vec![f64::NAN; n];
+    let mut strength = vec![0.0; n];
+    for i in 0..n {
+        if occluded(base[i], normals[i]) {
+            continue;
+        }
+        if let Some((t, d, edge)) =
+            peak_along(smoothed, base[i], normals[i], -search_px, search_px, 0.5)
+        {
+            if !edge {
+                t1[i] = t;
+                strength[i] = d;
+            }
+        }
+    }
+    let mut st: Vec<f64> = strength.iter().cloned().filter(|&s| s > 0.0).collect();
+    st.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let med_strength = if st.is_empty() { 0.0 } else { st[st.len() / 2] };
+    for i in 0..n {
+        if strength[i] < 0.25 * med_strength {
+            t1[i] = f64::NAN;
+        }
+    }
+    // Running median (+-7 vertices) rejects outliers.
+    let half = 7i64;
+    let mut tm = vec![f64::NAN; n];
+    let mut buf = Vec::with_capacity(15);
+    for i in 0..n as i64 {
+        if t1[i as usize].is_nan() {
+            continue;
+        }
+        buf.clear();
+        for j in -half..=half {
+            let v = t1[(i + j).rem_euclid(n as i64) as usize];
+            if !v.is_nan() {
+                buf.push(v);
+            }
+        }
+        buf.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        tm[i as usize] = buf[buf.len() / 2];
+    }
+    // Pass 2: on the pixel grid near the pass-1 position (no interpolation).
+    let mut d2 = vec![f64::NAN; n];
+    for i in 0..n {
+        if tm[i].is_nan() {
+            continue;
+        }
+        let nr = normals[i];
+        let p1 = [base[i][0] + tm[i] * nr[0], base[i][1] + tm[i] * nr[1]];
+        if let Some(v) = grid_edge(smoothed, p1, nr) {
+            d2[i] = (v[0] - base[i][0]) * nr[0] + (v[1] - base[i][1]) * nr[1];
+        }
+    }
+    // Smooth the offsets along the contour over measured neighbours.
+    let sig = offset_smoothing.max(0.0);
+    let mut d = d2.clone();
+    if sig > 0.0 {
+        let r = (3.0 * sig).ceil() as i64;
+        for i in 0..n as i64 {
+            if d2[i as usize].is_nan() {
+                continue;
+            }
+            let (mut s, mut ws) = (0.0, 0.0);
+            for j in -r..=r {
+                let v = d2[(i + j).rem_euclid(n as i64) as usize];
+                if !v.is_nan() {
+                    let wgt = (-(j * j) as f64 / (2.0 * sig * sig)).exp();
+                    s += wgt * v;
+                    ws += wgt;
+                }
+            }
+            d[i as usize] = s / ws;
+        }
+    }
+    let measured: Vec<bool> = d.iter().map(|v| !v.is_nan()).collect();
+    let mut out: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            if measured[i] {
+                [
+                    base[i][0] + d[i] * normals[i][0],
+                    base[i][1] + d[i] * normals[i][1],
+                ]
+            } else {
+                base[i]
+            }
+        })
+        .collect();
+    // Bridge unmeasured runs linearly between the measured neighbours.
+    if measured.iter().any(|&m| m) {
+        let n_i = n as i64;
+        let mut i = 0i64;
+        while i < n_i {
+            if measured[i as usize] {
+                i += 1;
+                continue;
+            }
+            let mut a = i - 1;
+            while !measured[a.rem_euclid(n_i) as usize] {
+                a -= 1;
+            }
+            let mut b = i;
+            while !measured[b.rem_euclid(n_i) as usize] {
+                b += 1;
+            }
+            let (pa, pb) = (
+                out[a.rem_euclid(n_i) as usize],
+                out[b.rem_euclid(n_i) as usize],
+            );
+            for k in (a + 1)..b {
+                let t = (k - a) as f64 / (b - a) as f64;
+                out[k.rem_euclid(n_i) as usize] =
+                    [pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])];
+            }
+            i = b;
+        }
+    }
+    (out, measured)
+}
+
+/// Sutherland-Hodgman clip of a closed polygon to the half-plane `row >= top`.
+fn clip_below(pts: &[[f64; 2]], top: f64) -> Vec<[f64; 2]> {
+    let n = pts.len();
+    let mut out = Vec::with_capacity(n + 4);
+    for i in 0..n {
+        let a = pts[i];
+        let b = pts[(i + 1) % n];
+        let (ain, bin) = (a[1] >= top, b[1] >= top);
+        if ain {
+            out.push(a);
+        }
+        if ain != bin {
+            let t = (top - a[1]) / (b[1] - a[1]);
+            out.push([a[0] + t * (b[0] - a[0]), top]);
+        }
+    }
+    out
+}
+
+/// Close the contour along the top surface row: drop the points of the top
+/// edge and of the walls within the blur zone of the glue (`is_top`), extend
+/// the two wall ends vertically above `top`, and clip at `row = top`.
+fn close_at_top(pts: &[[f64; 2]], is_top: &[bool], top: f64) -> Vec<[f64; 2]> {
+    let n = pts.len();
+    let Some(first_top) = is_top.iter().position(|&t| t) else {
+        return clip_below(pts, top);
+    };
+    // Start right after the (circular) run of top points that contains first_top.
+    let mut s = first_top;
+    while is_top[s % n] {
+        s += 1;
+        if s - first_top > n {
+            return clip_below(pts, top);
+        }
+    }
+    let chain: Vec<[f64; 2]> = (0..n)
+        .map(|k| (s + k) % n)
+        .filter(|&i| !is_top[i])
+        .map(|i| pts[i])
+        .collect();
+    if chain.len() < 3 {
+        return clip_below(pts, top);
+    }
+    let mut poly = Vec::with_capacity(chain.len() + 2);
+    let (f, l) = (chain[0], *chain.last().expect("non-empty"));
+    poly.push([f[0], top - 1.0]);
+    poly.extend_from_slice(&chain);
+    poly.push([l[0], top - 1.0]);
+    clip_below(&poly, top)
+}
+
+pub(crate) fn contour_robust(
+    img: &RgbImage,
+    p: &ContourParams,
+) -> Result<ContourOutput, ContourError> {
+    let rp = &p.robust;
+    let (w, h) = img.dimensions();
+    let mut stages = Vec::new();
+    let mut walls = Vec::new();
+    let mut clock = Instant::now();
+    let mut lap = |name: &str, walls: &mut Vec<(String, f64)>| {
+        walls.push((name.to_string(), clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+
+    // 1. Downsampled detection and automatic seed.
+    let det = detect_block(img, rp)?;
+    let f = det.factor as usize;
+    if let Some(s) = p.seed_px {
+        let b = det.bbox_px;
+        if !(s[0] >= b[0] as f64
+            && s[0] <= b[2] as f64
+            && s[1] >= b[1] as f64
+            && s[1] <= b[3] as f64)
+        {
+            return Err(ContourError::SeedOutsideBlock {
+                col: s[0],
+                row: s[1],
+                reason: format!(
+                    "the block was found in columns {}..{}, rows {}..{}",
+                    b[0], b[2], b[1], b[3]
+                ),
+            });
+        }
+    }
+    if p.debug_images {
+        let mut im = draw::gray_to_rgb(&det.coarse, 0.0, 1.0, false);
+        let m: Vec<bool> = det.coarse_mask.as_raw().iter().map(|&v| v > 0).collect();
+        draw::tint(&mut im, &m, [0, 120, 255], 0.5);
+        draw::cross(
+            &mut im,
+            [det.seed_px[0] / f as f64, det.seed_px[1] / f as f64],
+            4.0,
+            [255, 0, 0],
+        );
+        stages.push(("detect".to_string(), im));
+    }
+    lap("detect", &mut walls);
+
+    // 2. ROI, smoothing, local two-class threshold.
+    let bb = det.bbox_px;
+    let margin =
+        (3 * f) as u32 + (rp.edge_search_px + 4.0 * rp.edge_sigma_px as f64).ceil() as u32 + 8;
+    let rx0 = bb[0].saturating_sub(margin);
+    let ry0 = bb[1].saturating_sub(margin);
+    let rx1 = (bb[2] + margin).min(w - 1);
+    let ry1 = (bb[3] + margin).min(h - 1);
+    let (rw, rh) = (rx1 - rx0 + 1, ry1 - ry0 + 1);
+    let (rwu, rhu) = (rw as usize, rh as usize);
+    let mut gray = GrayF32::new(rw, rh);
+    {
+        let raw = img.as_raw();
+        let g = gray.as_mut();
+        for r in 0..rhu {
+            let src = ((ry0 as usize + r) * w as usize + rx0 as usize) * 3;
+            for c in 0..rwu {
+                let q = &raw[src + 3 * c..src + 3 * c + 3];
+                g[r * rwu + c] = luma(&image::Rgb([q[0], q[1], q[2]]));
+            }
+        }
+    }
+    let smooth = gaussian(&gray, rp.edge_sigma_px);
+    // Coarse threshold field on the coarse ROI.
+    let cbb = [
+        bb[0] as usize / f,
+        bb[1] as usize / f,
+        bb[2] as usize / f,
+        bb[3] as usize / f,
+    ];
+    let side = (cbb[2] - cbb[0] + 1).min(cbb[3] - cbb[1] + 1) as f64;
+    let radius = ((rp.window_frac * side).round() as usize).max(3);
+    let (cwid, chei) = (det.coarse.width() as usize, det.coarse.height() as usize);
+    let cx0 = cbb[0].saturating_sub(radius + 2);
+    let cy0 = cbb[1].saturating_sub(radius + 2);
+    let cx1 = (cbb[2] + radius + 2).min(cwid - 1);
+    let cy1 = (cbb[3] + radius + 2).min(chei - 1);
+    let sub = GrayF32::from_fn((cx1 - cx0 + 1) as u32, (cy1 - cy0 + 1) as u32, |c, r| {
+        *det.coarse.get_pixel(c + cx0 as u32, r + cy0 as u32)
+    });
+    let tfield = local_threshold(&sub, det.threshold, radius as u32, 3);
+    let (tw, th) = (tfield.width() as i64, tfield.height() as i64);
+    let tv = tfield.as_raw();
+    let tat = |x: f64, y: f64| -> f32 {
+        // Full-res ROI pixel -> coarse sub-grid coordinates (pixel centres).
+        let u = ((x + rx0 as f64 + 0.5) / f as f64 - 0.5 - cx0 as f64).clamp(0.0, (tw - 1) as f64);
+        let v = ((y + ry0 as f64 + 0.5) / f as f64 - 0.5 - cy0 as f64).clamp(0.0, (th - 1) as f64);
+        let (u0, v0) = (u.floor() as i64, v.floor() as i64);
+        let (u1, v1) = ((u0 + 1).min(tw - 1), (v0 + 1).min(th - 1));
+        let (fu, fv) = ((u - u0 as f64) as f32, (v - v0 as f64) as f32);
+        let g = |a: i64, b: i64| tv[(b * tw + a) as usize];
+        (1.0 - fv) * ((1.0 - fu) * g(u0, v0) + fu * g(u1, v0))
+            + fv * ((1.0 - fu) * g(u0, v1) + fu * g(u1, v1))
+    };
+    let sv = smooth.as_raw();
+    let mut region = vec![false; rwu * rhu];
+    // The threshold field varies slowly: evaluate it on a 4 px lattice row by row.
+    for r in 0..rhu {
+        let mut c = 0;
+        while c < rwu {
+            let c_end = (c + 4).min(rwu);
+            let (ta, tb) = (tat(c as f64, r as f64), tat(c_end as f64, r as f64));
+            for k in c..c_end {
+                let tt = ta + (tb - ta) * ((k - c) as f32 / 4.0);
+                region[r * rwu + k] = sv[r * rwu + k] < tt;
+            }
+            c = c_end;
+        }
+    }
+    let (seed, user_seed) = match p.seed_px {
+        Some(s) => (s, true),
+        None => (det.seed_px, false),
+    };
+    let sc = (seed[0].round() as i64 - rx0 as i64).clamp(0, rwu as i64 - 1) as usize;
+    let sr = (seed[1].round() as i64 - ry0 as i64).clamp(0, rhu as i64 - 1) as usize;
+    let mut seed_i = sr * rwu + sc;
+    if !region[seed_i] {
+        if user_seed {
+            return Err(ContourError::SeedOutsideBlock {
+                col: seed[0],
+                row: seed[1],
+                reason: format!(
+                    "the (smoothed) grey value there, {:.3}, is above the local block/background threshold {:.3}",
+                    sv[seed_i],
+                    tat(sc as f64, sr as f64)
+                ),
+            });
+        }
+        // The automatic seed is a coarse point: take the nearest dark pixel.
+        let rad = 2 * f as i64 + 2;
+        let mut best = None;
+        for dr in -rad..=rad {
+            for dc in -rad..=rad {
+                let (c, r) = (sc as i64 + dc, sr as i64 + dr);
+                if c >= 0 && r >= 0 && (c as usize) < rwu && (r as usize) < rhu {
+                    let i = r as usize * rwu + c as usize;
+                    let d2 = dr * dr + dc * dc;
+                    if region[i] && best.map(|(bd, _)| d2 < bd).unwrap_or(true) {
+                        best = Some((d2, i));
+                    }
+                }
+            }
+        }
+        seed_i = best
+            .ok_or_else(|| no_block("the detected block has no pixel below the local threshold"))?
+            .1;
+    }
+    keep_component(&mut region, rwu, rhu, seed_i);
+    fill_holes_bool(&mut region, rwu, rhu);
+    let seed_local = ((seed_i % rwu) as u32, (seed_i / rwu) as u32);
+    if p.debug_images {
+        let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
+        draw::tint(&mut im, &region, [0, 120, 255], 0.45);
+        stages.push(("threshold".to_string(), im));
+    }
+    lap("threshold", &mut walls);
+
+    // 4. Top surface: given or detected; cut the region there.
+    let region_img = to_gray_image(&region, rw, rh);
+    let top_local = match p.top_y_px {
+        Some(t) => t - ry0 as f64,
+        None => detect_top_surface(&gray, &region_img, seed_local)
+            .ok_or_else(|| no_block("the top surface could not be found above the seed"))?,
+    };
+    if top_local >= seed_local.1 as f64 {
+        return Err(ContourError::BadTopSurface {
+            top_y: top_local + ry0 as f64,
+            reason: format!(
+                "it is not above the point inside the block (row {})",
+                seed_local.1 + ry0
+            ),
+        });
+    }
+    let cut = (top_local.floor() - 1.0).max(0.0) as usize;
+    for v in region.iter_mut().take(cut.min(rhu) * rwu) {
+        *v = false;
+    }
+    keep_component(&mut region, rwu, rhu, seed_i);
+    fill_holes_bool(&mut region, rwu, rhu);
+    if p.debug_images {
+        let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
+        draw::tint(&mut im, &region, [0, 120, 255], 0.3);
+        draw::polyline(
+            &mut im,
+            &[[0.0, top_local], [rw as f64, top_local]],
+            [255, 0, 0],
+            false,
+        );
+        stages.push(("top_surface".to_string(), im));
+    }
+    lap("top_surface", &mut walls);
+
+    // 5. Particles stuck to the bottom.
+    let (c_lo, c_hi) = {
+        let mut lo = usize::MAX;
+        let mut hi = 0;
+        for (i, &v) in region.iter().enumerate() {
+            if v {
+                lo = lo.min(i % rwu);
+                hi = hi.max(i % rwu);
+            }
+        }
+        (lo, hi)
+    };
+    if c_lo > c_hi {
+        return Err(no_block("the block region is empty below the top surface"));
+    }
+    let prad = ((rp.particle_radius_frac * (c_hi - c_lo) as f64).round() as usize).max(2);
+    let (cleaned, occluded_cols) = remove_bottom_particles(
+        &to_gray_image(&region, rw, rh),
+        prad,
+        rp.particle_min_height_px,
+    );
+    let removed: Vec<bool> = region
+        .iter()
+        .zip(cleaned.as_raw())
+        .map(|(&a, &b)| a && b == 0)
+        .collect();
+    let region: Vec<bool> = cleaned.as_raw().iter().map(|&v| v > 0).collect();
+    if p.debug_images {
+        let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
+        draw::tint(&mut im, &removed, [255, 0, 0], 0.7);
+        stages.push(("particles".to_string(), im));
+    }
+    lap("particles", &mut walls);
+
+    // 6. Contour of the region, then sub-pixel edges.
+    let rf = GrayF32::from_raw(
+        rw,
+        rh,
+        region.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect(),
+    )
+    .expect("size matches");
+    let outer = marching_squares(&rf, 0.5)
+        .into_iter()
+        .map(|c| (-signed_area_image(&c), c))
+        .filter(|(a, _)| *a > 0.0)
+        .max_by(|a, b| a.0.partial_cmp(&b.0).unwrap())
+        .ok_or_else(|| no_block("the block region has no outline"))?
+        .1;
+    let base = smooth_closed(&resample_closed(&outer, 1.0), 2.0);
+    let occluded = |q: [f64; 2], nrm: [f64; 2]| -> bool {
+        let c = q[0].round();
+        nrm[1] > 0.5 && c >= 0.0 && (c as usize) < rwu && occluded_cols[c as usize]
+    };
+    let (refined, measured) = refine_edges(
+        &smooth,
+        &base,
+        rp.edge_search_px,
+        rp.offset_smoothing_px,
+        &occluded,
+    );
+    let n = base.len();
+    let top_zone = 2.0 + 2.0 * rp.edge_sigma_px as f64;
+    let is_top: Vec<bool> = (0..n)
+        .map(|i| {
+            let a = base[(i + n - 1) % n];
+            let b = base[(i + 1) % n];
+            // Upward normal <=> the tangent runs towards -column (world CCW).
+            let up = (a[0] - b[0]) > 0.7 * ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            // The top edge, and the walls within the blur zone of the glue.
+            (up && base[i][1] < top_local + 2.5) || base[i][1] < top_local + top_zone
+        })
+        .collect();
+    let closed = close_at_top(&refined, &is_top, top_local);
+    let points: Vec<[f64; 2]> = closed
+        .iter()
+        .map(|q| [q[0] + rx0 as f64, q[1] + ry0 as f64])
+        .collect();
+    if points.len() < 8 {
+        return Err(no_block("the block outline is degenerate"));
+    }
+    let pixel = PixelContour::new(points);
+    if p.debug_images {
+        let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
+        let local: Vec<[f64; 2]> = pixel
+            .points
+            .iter()
+            .map(|q| [q[0] - rx0 as f64, q[1] - ry0 as f64])
+            .collect();
+        draw::polyline(&mut im, &local, [0, 230, 0], true);
+        for (q, &m) in refined.iter().zip(&measured) {
+            if !m {
+                draw::cross(&mut im, *q, 1.5, [255, 0, 0]);
+            }
+        }
+        stages.push(("contour".to_string(), im));
+    }
+    lap("edges", &mut walls);
+
+    let mut mb = [u32::MAX, u32::MAX, 0, 0];
+    for (i, &v) in region.iter().enumerate() {
+        if v {
+            let (c, r) = ((i % rwu) as u32 + rx0, (i / rwu) as u32 + ry0);
+            mb[0] = mb[0].min(c);
+            mb[1] = mb[1].min(r);
+            mb[2] = mb[2].max(c);
+            mb[3] = mb[3].max(r);
+        }
+    }
+    Ok(ContourOutput {
+        pixel,
+        stages,
+        stage_wall_s: walls,
+        block_mask_bbox: mb,
+        top_y_px: top_local + ry0 as f64,
+        seed_px: [
+            seed_local.0 as f64 + rx0 as f64,
+            seed_local.1 as f64 + ry0 as f64,
+        ],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::photo::testscene::Scene;
+    use crate::photo::{contour_from_photo, ContourParams};
+
+    /// RMS and max distance of the contour's bottom points (below mid-height,
+    /// outward normal pointing down by more than 60 deg from the horizontal is
+    /// not required: all points below the corner centres) to the scene outline.
+    fn bottom_errors(s: &Scene, pts: &[[f64; 2]]) -> (f64, f64, usize) {
+        let (mut ss, mut mx, mut n) = (0.0, 0f64, 0usize);
+        let mid = 0.5 * (s.top + s.bottom);
+        for p in pts {
+            // Bottom = below the mid-height and away from the vertical walls.
+            if p[1] > mid && p[0] > s.x0 + 2.0 && p[0] < s.x1 - 2.0 {
+                let d = s.distance_to_outline(p[0], p[1]);
+                ss += d * d;
+                mx = mx.max(d);
+                n += 1;
+            }
+        }
+        ((ss / n.max(1) as f64).sqrt(), mx, n)
+    }
+
+    #[test]
+    fn robust_chain_finds_the_block_edge_to_a_tenth_of_a_pixel() {
+        let s = Scene::default();
+        let out = contour_from_photo(&s.render(), &ContourParams::default()).unwrap();
+        let (rms, mx, n) = bottom_errors(&s, &out.pixel.points);
+        assert!(n > 200, "{n} bottom points");
+        assert!(rms < 0.1 && mx < 0.35, "bottom rms {rms} max {mx} px");
+        assert!(
+            (out.top_y_px - s.top).abs() < 0.25,
+            "top {} vs {}",
+            out.top_y_px,
+            s.top
+        );
+        // Closed along the top row; CCW in the world sense.
+        assert!(out.pixel.signed_area_world() > 0.0);
+        let rmin = out
+            .pixel
+            .points
+            .iter()
+            .map(|p| p[1])
+            .fold(f64::INFINITY, f64::min);
+        assert!((rmin - out.top_y_px).abs() < 1e-9);
+        // Extreme columns (used for the scale) within 0.3 px of the walls.
+        let cmin = out
+            .pixel
+            .points
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::INFINITY, f64::min);
+        let cmax = out
+            .pixel
+            .points
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (cmin - s.x0).abs() < 0.3 && (cmax - s.x1).abs() < 0.3,
+            "{cmin} {cmax}"
+        );
+        // Area within 0.5 %.
+        let rho = s.corner_radius;
+        let exact = (s.x1 - s.x0) * (s.bottom - s.top)
+            - 2.0 * rho * rho * (1.0 - std::f64::consts::FRAC_PI_4);
+        assert!((out.pixel.area() - exact).abs() / exact < 5e-3);
+    }
+
+    #[test]
+    fn particles_noise_defocus_and_strong_gradient_are_handled() {
+        let s = Scene {
+            particles: vec![(120.0, 4.0), (205.5, 3.0), (250.0, 6.0)],
+            light: [0.55, 1.25],
+            noise: 0.025,
+            blur: 1.3,
+            ..Scene::default()
+        };
+        let p = ContourParams {
+            debug_images: true,
+            ..ContourParams::default()
+        };
+        let out = contour_from_photo(&s.render(), &p).unwrap();
+        let (rms, mx, _) = bottom_errors(&s, &out.pixel.points);
+        assert!(rms < 0.12 && mx < 0.5, "bottom rms {rms} max {mx} px");
+        let names: Vec<&str> = out.stages.iter().map(|s| s.0.as_str()).collect();
+        assert_eq!(
+            names,
+            ["detect", "threshold", "top_surface", "particles", "contour"]
+        );
+        assert_eq!(out.stage_wall_s.len(), 5);
+    }
+
+    #[test]
+    fn errors_for_all_black_uniform_and_seed_outside() {
+        let black = RgbImage::new(100, 80);
+        let e = contour_from_photo(&black, &ContourParams::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("all black"), "{e}");
+        let flat = RgbImage::from_pixel(100, 80, image::Rgb([120, 110, 60]));
+        let e = contour_from_photo(&flat, &ContourParams::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no block"), "{e}");
+        let img = Scene::default().render();
+        for seed in [[5.0, 5.0], [180.0, 190.0], [61.0, 162.0]] {
+            let p = ContourParams {
+                seed_px: Some(seed),
+                ..ContourParams::default()
+            };
+            let e = contour_from_photo(&img, &p).unwrap_err().to_string();
+            assert!(e.contains("outside the block"), "{e}");
+        }
+        // A seed inside the block works and gives the same contour region.
+        let p = ContourParams {
+            seed_px: Some([100.0, 100.0]),
+            ..ContourParams::default()
+        };
+        assert!(contour_from_photo(&img, &p).is_ok());
+    }
+
+    #[test]
+    fn detection_seed_is_inside_the_block_and_bbox_covers_it() {
+        let s = Scene::default();
+        let d = detect_block(&s.render(), &RobustParams::default()).unwrap();
+        assert!(s.in_block(d.seed_px[0], d.seed_px[1]));
+        let b = d.bbox_px;
+        // The detection is coarse: within 3 px (the ROI adds a margin).
+        assert!((b[0] as f64) <= s.x0 + 3.0 && (b[2] as f64) >= s.x1 - 3.0);
+        assert!((b[3] as f64) >= s.bottom - 3.0 && (b[1] as f64) <= s.top + 3.0);
+    }
+
+    #[test]
+    fn local_threshold_follows_a_lighting_gradient() {
+        // Dark square (0.1 * L) on bright ground (0.5 * L), L from 0.5 to 1.5.
+        let img = GrayF32::from_fn(120, 60, |c, r| {
+            let l = 0.5 + c as f32 / 120.0;
+            let dark = (20..100).contains(&c) && (15..45).contains(&r);
+            image::Luma([if dark { 0.1 * l } else { 0.5 * l }])
+        });
+        let t = local_threshold(&img, 0.3, 12, 3);
+        for c in [22u32, 60, 97] {
+            let l = 0.5 + c as f32 / 120.0;
+            let v = t.get_pixel(c, 16)[0];
+            // Mid-level between the local classes (0.3 L) within 25 % of the class gap.
+            assert!(
+                (v - 0.3 * l).abs() < 0.25 * 0.4 * l,
+                "c {c}: {v} vs {}",
+                0.3 * l
+            );
+        }
+    }
+
+    #[test]
+    fn holes_are_filled_but_open_bays_are_not() {
+        let mut m = GrayImage::new(20, 20);
+        for r in 3..17 {
+            for c in 3..17 {
+                m.put_pixel(c, r, image::Luma([255]));
+            }
+        }
+        for r in 7..10 {
+            for c in 7..10 {
+                m.put_pixel(c, r, image::Luma([0]));
+            }
+        }
+        // A bay open to the outside at the right.
+        for c in 12..17 {
+            m.put_pixel(c, 13, image::Luma([0]));
+        }
+        let f = fill_holes(&m);
+        assert_eq!(f.get_pixel(8, 8)[0], 255);
+        assert_eq!(f.get_pixel(14, 13)[0], 0);
+        assert_eq!(f.get_pixel(1, 1)[0], 0);
+    }
+
+    #[test]
+    fn flat_opening_removes_narrow_bumps_and_keeps_slopes() {
+        // Sloped bottom row b(c) = 30 + c / 10, with a bump of 5 px x 6 columns.
+        let (w, h) = (100u32, 60u32);
+        let bottom = |c: u32| 30 + c / 10;
+        let mut m = GrayImage::new(w, h);
+        for c in 0..w {
+            let extra = if (40..46).contains(&c) { 5 } else { 0 };
+            for r in 5..=bottom(c) + extra {
+                m.put_pixel(c, r, image::Luma([255]));
+            }
+        }
+        let (out, occ) = remove_bottom_particles(&m, 8, 2.0);
+        for c in 0..w {
+            let b = (0..h).rev().find(|&r| out.get_pixel(c, r)[0] > 0).unwrap();
+            assert_eq!(b, bottom(c), "column {c}");
+        }
+        assert!(occ[40] && occ[45] && occ[38] && !occ[30] && !occ[60]);
+        // A 1 px bump is below the minimal height and is kept.
+        let mut m2 = m.clone();
+        for c in 40..46 {
+            for r in bottom(c) + 2..h {
+                m2.put_pixel(c, r, image::Luma([0]));
+            }
+        }
+        let (out2, occ2) = remove_bottom_particles(&m2, 8, 2.0);
+        assert_eq!(out2.get_pixel(42, bottom(42) + 1)[0], 255);
+        assert!(!occ2[42]);
+    }
+
+    #[test]
+    fn top_surface_is_the_upward_brightening_peak() {
+        // Rows < 20.5 bright (glue/mount), below dark (rubber): edge at 20.5,
+        // blurred by sigma 1.5.
+        let sharp = GrayF32::from_fn(80, 60, |_, r| {
+            image::Luma([if r <= 20 { 0.8 } else { 0.05 }])
+        });
+        let sm = gaussian(&sharp, 1.5);
+        let mut mask = GrayImage::new(80, 60);
+        for r in 21..50 {
+            for c in 10..70 {
+                mask.put_pixel(c, r, image::Luma([255]));
+            }
+        }
+        let t = detect_top_surface(&sm, &mask, (40, 40)).unwrap();
+        assert!((t - 20.5).abs() < 0.05, "{t}");
+    }
+
+    #[test]
+    fn refined_disc_edge_has_the_true_radius() {
+        // Dark disc of radius 20.3 on bright ground, coverage-rendered, blurred.
+        let (cx, cy, rad) = (40.2, 38.7, 20.3);
+        let mut img = GrayF32::new(80, 80);
+        for r in 0..80 {
+            for c in 0..80 {
+                let mut a = 0.0;
+                for j in 0..8 {
+                    for i in 0..8 {
+                        let x = c as f64 - 0.5 + (i as f64 + 0.5) / 8.0;
+                        let y = r as f64 - 0.5 + (j as f64 + 0.5) / 8.0;
+                        if (x - cx).powi(2) + (y - cy).powi(2) < rad * rad {
+                            a += 1.0;
+                        }
+                    }
+                }
+                img.put_pixel(c, r, image::Luma([0.8 - 0.7 * (a / 64.0) as f32]));
+            }
+        }
+        let sm = gaussian(&img, 1.0);
+        // Start from a circle 1.2 px too large (a coarse region boundary).
+        let base: Vec<[f64; 2]> = (0..200)
+            .map(|k| {
+                let t = k as f64 / 200.0 * std::f64::consts::TAU;
+                // CCW in the world sense = clockwise in image coordinates.
+                [cx + (rad + 1.2) * t.cos(), cy - (rad + 1.2) * t.sin()]
+            })
+            .collect();
+        let (pts, measured) = refine_edges(&sm, &base, 5.0, 1.5, &|_, _| false);
+        assert!(measured.iter().all(|&m| m));
+        let errs: Vec<f64> = pts
+            .iter()
+            .map(|p| ((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt() - rad)
+            .collect();
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        let worst = errs.iter().fold(0f64, |a, &e| a.max(e.abs()));
+        // Gradient peak of a blurred disc sits inside by ~ sigma^2 / (2 R) ~ 0.03 px.
+        assert!(
+            mean.abs() < 0.06 && worst < 0.1,
+            "mean {mean} worst {worst}"
+        );
+    }
+}

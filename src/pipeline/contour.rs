@@ -1,0 +1,136 @@
+//! `treadwear contour`: photo file -> contour in mm, written to an output folder.
+
+use crate::error::{Error, Result};
+use crate::io::OutDir;
+use crate::photo::{contour_from_photo, scale_to_mm, ContourOutput, ContourParams, Scaled};
+use std::path::{Path, PathBuf};
+
+/// What `treadwear contour` computes for one photo.
+#[derive(Debug, Clone)]
+pub struct ContourRun {
+    /// The pixel contour, stage images and timings.
+    pub output: ContourOutput,
+    /// The contour in mm with the scale and origin used.
+    pub scaled: Scaled,
+    /// Method name (`robust` or `paper`).
+    pub method: &'static str,
+}
+
+/// Read an image file (PNG or JPEG, format guessed from the content), naming
+/// the file in every error.
+pub fn read_photo(path: &Path) -> Result<image::RgbImage> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let format = match image::guess_format(&bytes) {
+        Ok(f @ (image::ImageFormat::Png | image::ImageFormat::Jpeg)) => f,
+        Ok(f) => {
+            return Err(Error::Image {
+                file: path.to_path_buf(),
+                reason: format!("{f:?} images are not supported; give a PNG or JPEG photo"),
+            })
+        }
+        Err(_) => {
+            return Err(Error::Image {
+                file: path.to_path_buf(),
+                reason: "not a PNG or JPEG image (unrecognised content)".into(),
+            })
+        }
+    };
+    let img = image::load_from_memory_with_format(&bytes, format).map_err(|e| Error::Image {
+        file: path.to_path_buf(),
+        reason: format!("{e} (the file is damaged or not a supported image)"),
+    })?;
+    Ok(img.to_rgb8())
+}
+
+/// Photo file -> contour in mm. `length_mm` is the measured block length
+/// (Section 2.5.2); errors name the file.
+pub fn contour_of_photo_file(
+    photo: &Path,
+    length_mm: f64,
+    params: &ContourParams,
+) -> Result<ContourRun> {
+    check_length(photo, length_mm)?;
+    let img = read_photo(photo)?;
+    let ctx = photo.display().to_string();
+    let output = contour_from_photo(&img, params).map_err(|e| match e {
+        Error::Stage { reason, .. } => Error::stage(ctx.clone(), reason),
+        other => other,
+    })?;
+    let scaled = scale_to_mm(&output.pixel, length_mm, Some(output.top_y_px))
+        .map_err(|e| Error::stage(ctx.clone(), e))?;
+    Ok(ContourRun {
+        output,
+        scaled,
+        method: params.method.name(),
+    })
+}
+
+fn check_length(photo: &Path, length_mm: f64) -> Result<()> {
+    if !(length_mm.is_finite() && length_mm > 0.0) {
+        return Err(Error::Argument {
+            name: "--length-mm".into(),
+            value: length_mm.to_string(),
+            reason: format!(
+                "the measured block length of {} must be a positive number of mm",
+                photo.display()
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// `contour.csv`: header `x_mm,y_mm`, one closed counter-clockwise polyline
+/// (first point not repeated).
+pub fn contour_csv(run: &ContourRun) -> String {
+    let mut s = String::from("x_mm,y_mm\n");
+    for p in &run.scaled.contour.points {
+        s.push_str(&format!("{:.6},{:.6}\n", p[0], p[1]));
+    }
+    s
+}
+
+/// `contour.json`: `px_per_mm`, `top_y_px`, `method`, `stage_wall_s`
+/// (stage -> seconds) and a few more facts of the run.
+pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_json::Value {
+    let mut walls = serde_json::Map::new();
+    for (k, v) in &run.output.stage_wall_s {
+        walls.insert(k.clone(), serde_json::json!(v));
+    }
+    let total: f64 = run.output.stage_wall_s.iter().map(|s| s.1).sum();
+    serde_json::json!({
+        "photo": photo.display().to_string(),
+        "method": run.method,
+        "length_mm": length_mm,
+        "px_per_mm": run.scaled.px_per_mm,
+        "top_y_px": run.scaled.top_y_px,
+        "x0_px": run.scaled.x0_px,
+        "seed_px": run.output.seed_px,
+        "block_mask_bbox": run.output.block_mask_bbox,
+        "n_points": run.scaled.contour.points.len(),
+        "area_mm2": run.scaled.contour.area(),
+        "stage_wall_s": walls,
+        "total_wall_s": total,
+    })
+}
+
+/// Run `treadwear contour` end to end: nothing is written unless everything
+/// succeeded (staged output folder). Returns the output folder.
+pub fn run_contour(
+    photo: &Path,
+    length_mm: f64,
+    params: &ContourParams,
+    out: &Path,
+) -> Result<PathBuf> {
+    let run = contour_of_photo_file(photo, length_mm, params)?;
+    let dir = OutDir::new(out)?;
+    dir.write("contour.csv", contour_csv(&run))?;
+    dir.write_json("contour.json", &contour_json(&run, photo, length_mm))?;
+    for (i, (name, img)) in run.output.stages.iter().enumerate() {
+        let p = dir.path(&format!("stage_{}_{}.png", i + 1, name))?;
+        img.save(&p).map_err(|e| Error::Image {
+            file: p.clone(),
+            reason: e.to_string(),
+        })?;
+    }
+    dir.commit()
+}
