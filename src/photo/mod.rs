@@ -17,6 +17,7 @@
 //! i.e. with the block on the left when walking along the contour in the
 //! frame `(x = column, y = -row)`.
 
+pub mod align;
 mod background;
 mod draw;
 mod equalize;

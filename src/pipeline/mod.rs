@@ -2,3 +2,5 @@
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
 
 pub mod contour;
+pub mod fit;
+pub mod samples;
