@@ -3,4 +3,5 @@
 
 pub mod contour;
 pub mod fit;
+pub mod mesh;
 pub mod samples;
