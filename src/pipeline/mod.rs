@@ -2,6 +2,7 @@
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
 pub mod simulate;
 
+pub mod contour;
 pub mod fit;
 pub mod mesh;
 pub mod samples;
