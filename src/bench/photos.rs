@@ -1,12 +1,257 @@
-//! `treadwear bench photos`.
+//! `treadwear bench photos`: photo-pair alignment and photo-derived wear on
+//! the generated cases (`synth::bench_cases()`), per backend.
+//!
+//! Each case is rendered, written as a test folder (before.png, after.png,
+//! test.toml, campaign.toml two levels up) into a temporary directory, and
+//! `treadwear photos` runs on it in-process. Printed per case and backend:
+//! - `align_px`: RMS over the block region (a grid inside the true before
+//!   contour) of |estimated - true| before -> after mapping, px;
+//! - `mass_%`: photo-derived mass loss against the truth's (the true
+//!   photographed profile's area x width x density), %;
+//! - `prof_mm`: RMS of the wear profile h(x) against the one of the true
+//!   contours on the same x grid, mm;
+//! - wall and thread-CPU time of the alignment (grey conversion included)
+//!   and of the whole command (reading, contours, alignment, wear, writing);
+//! - peak resident memory of the process so far.
+//!
+//! Wall times include waiting for the CPU on a shared machine; the CPU
+//! times are the one-thread cost.
 
+use crate::compare::bottom_curve;
 use crate::error::{Error, Result};
+use crate::io::OutDir;
+use crate::photo::align::{rms_difference, Affine2, Backend};
+use crate::pipeline::photos::{photos_command, png_bytes, CommandParams};
+use crate::pipeline::samples::thread_cpu_s;
+use std::time::Instant;
 
 /// Arguments of `treadwear bench photos`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Only cases whose name contains this text.
+    #[arg(long)]
+    pub case: Option<String>,
+}
+
+fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
+    let n = poly.len();
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]
+        {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Grid points (every `step` px) inside a pixel polygon.
+pub fn region_points(poly: &[[f64; 2]], step: f64) -> Vec<[f64; 2]> {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in poly {
+        x0 = x0.min(p[0]);
+        y0 = y0.min(p[1]);
+        x1 = x1.max(p[0]);
+        y1 = y1.max(p[1]);
+    }
+    let mut out = Vec::new();
+    let mut y = y0;
+    while y <= y1 {
+        let mut x = x0;
+        while x <= x1 {
+            if point_in_polygon([x, y], poly) {
+                out.push([x, y]);
+            }
+            x += step;
+        }
+        y += step;
+    }
+    out
+}
+
+/// One row of the benchmark.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub case: String,
+    pub backend: Backend,
+    pub megapixels: f64,
+    pub inliers: usize,
+    pub align_err_px: f64,
+    pub mass_err_pct: f64,
+    pub profile_rms_mm: f64,
+    pub align_wall_s: f64,
+    pub align_cpu_s: Option<f64>,
+    pub photos_wall_s: f64,
+    pub photos_cpu_s: Option<f64>,
+    pub peak_mib: Option<f64>,
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.3}"))
+}
 
 /// Run the benchmark.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("bench photos", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    let base = std::env::temp_dir().join(format!("treadwear-bench-photos-{}", std::process::id()));
+    let result = run_in(&base, args);
+    let _ = std::fs::remove_dir_all(&base);
+    result
+}
+
+fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
+    let cases: Vec<_> = crate::synth::bench_cases()
+        .into_iter()
+        .filter(|c| {
+            args.case
+                .as_ref()
+                .is_none_or(|s| c.name.contains(s.as_str()))
+        })
+        .collect();
+    if cases.is_empty() {
+        return Err(Error::Argument {
+            name: "--case".into(),
+            value: args.case.clone().unwrap_or_default(),
+            reason: "matches no generated case".into(),
+        });
+    }
+    println!(
+        "treadwear bench photos: {} generated cases, backends {:?}",
+        cases.len(),
+        Backend::available()
+            .iter()
+            .map(|b| b.name())
+            .collect::<Vec<_>>()
+    );
+    println!(
+        "{:<18} {:<7} {:>5} {:>6} {:>9} {:>8} {:>8} {:>15} {:>15} {:>8}",
+        "case",
+        "backend",
+        "MP",
+        "inl",
+        "align_px",
+        "mass_%",
+        "prof_mm",
+        "align_s wall/cpu",
+        "photos_s wall/cpu",
+        "peak_MiB"
+    );
+    let mut rows = Vec::new();
+    for spec in &cases {
+        let pair = crate::synth::render_pair(spec)?;
+        let t = &pair.truth;
+        let camp = base.join(&spec.name);
+        let dir = camp.join("tests").join(&spec.name);
+        let o = OutDir::new(&dir)?;
+        o.write("before.png", png_bytes(&pair.before)?)?;
+        o.write("after.png", png_bytes(&pair.after)?)?;
+        o.write(
+            "test.toml",
+            format!("pressure_mpa = 1.0\nvelocity_mm_s = 100.0\nruns = 20\n\n[photo]\nblock_length_mm = {}\n", t.length_mm),
+        )?;
+        o.commit()?;
+        std::fs::write(
+            camp.join("campaign.toml"),
+            format!(
+                "[block]\nlength_mm = {}\nwidth_mm = {}\nheight_mm = {}\ndensity_g_per_mm3 = {}\n",
+                t.length_mm, t.width_mm, spec.block_height_mm, t.density_g_per_mm3
+            ),
+        )
+        .map_err(|e| Error::io(camp.join("campaign.toml"), e))?;
+        let m = t.before_to_after;
+        let truth_t = Affine2 { m: [m[0], m[1]] };
+        let region = region_points(&t.before_contour_px, 4.0);
+        let mp = (pair.before.width() * pair.before.height()) as f64 / 1e6;
+        for backend in Backend::available() {
+            let mut params = CommandParams::default();
+            params.align.backend = backend;
+            let out = base.join(format!("out-{}-{}", spec.name, backend.name()));
+            let c0 = thread_cpu_s();
+            let t0 = Instant::now();
+            let run = photos_command(&dir, &out, &params);
+            let wall = t0.elapsed().as_secs_f64();
+            let cpu = c0.zip(thread_cpu_s()).map(|(a, b)| b - a);
+            let (json, r) = match run {
+                Ok(v) => v,
+                Err(e) => {
+                    println!("{:<18} {:<7} error: {e}", spec.name, backend.name());
+                    continue;
+                }
+            };
+            let err = rms_difference(&r.alignment.before_to_after, &truth_t, &region);
+            let mass = 100.0 * (json.mass_loss_mg - t.mass_loss_mg) / t.mass_loss_mg;
+            let xs = &r.wear.profile.x_mm;
+            let yb = bottom_curve(&t.before_contour_mm, xs);
+            let ya = bottom_curve(&t.after_contour_mm, xs);
+            let (mut ss, mut n) = (0.0, 0usize);
+            for ((h, b), a) in r.wear.profile.wear_mm.iter().zip(&yb).zip(&ya) {
+                if a.is_finite() && b.is_finite() {
+                    ss += (h - (a - b)).powi(2);
+                    n += 1;
+                }
+            }
+            let prof = if n > 0 {
+                (ss / n as f64).sqrt()
+            } else {
+                f64::NAN
+            };
+            let row = Row {
+                case: spec.name.clone(),
+                backend,
+                megapixels: mp,
+                inliers: r.alignment.inliers,
+                align_err_px: err,
+                mass_err_pct: mass,
+                profile_rms_mm: prof,
+                align_wall_s: r.timing.align_s,
+                align_cpu_s: r.timing.align_cpu_s,
+                photos_wall_s: wall,
+                photos_cpu_s: cpu,
+                peak_mib: super::peak_memory_mib(),
+            };
+            println!(
+                "{:<18} {:<7} {:>5.2} {:>6} {:>9.4} {:>+8.2} {:>8.4} {:>7.3}/{:<7} {:>7.3}/{:<7} {:>8}",
+                row.case,
+                backend.name(),
+                row.megapixels,
+                row.inliers,
+                row.align_err_px,
+                row.mass_err_pct,
+                row.profile_rms_mm,
+                row.align_wall_s,
+                opt(row.align_cpu_s),
+                row.photos_wall_s,
+                opt(row.photos_cpu_s),
+                row.peak_mib.map_or("-".into(), |v| format!("{v:.0}")),
+            );
+            let _ = std::fs::remove_dir_all(&out);
+            rows.push(row);
+        }
+        let _ = std::fs::remove_dir_all(&camp);
+    }
+    println!();
+    for backend in Backend::available() {
+        let rs: Vec<&Row> = rows.iter().filter(|r| r.backend == backend).collect();
+        if rs.is_empty() {
+            continue;
+        }
+        let max = |f: &dyn Fn(&Row) -> f64| rs.iter().map(|r| f(r)).fold(f64::NAN, f64::max);
+        println!(
+            "{:<7} over {} cases: max align error {:.4} px, max |mass error| {:.2} %, max profile RMS {:.4} mm, max align CPU {} s, max photos CPU {} s",
+            backend.name(),
+            rs.len(),
+            max(&|r| r.align_err_px),
+            max(&|r| r.mass_err_pct.abs()),
+            max(&|r| r.profile_rms_mm),
+            opt(Some(max(&|r| r.align_cpu_s.unwrap_or(f64::NAN)))),
+            opt(Some(max(&|r| r.photos_cpu_s.unwrap_or(f64::NAN)))),
+        );
+    }
+    if let Some(p) = super::peak_memory_mib() {
+        println!("peak resident memory {p:.0} MiB");
+    }
+    Ok(())
 }

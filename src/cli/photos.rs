@@ -1,21 +1,110 @@
 //! `treadwear photos` and `treadwear align`.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::photo::align::{Backend, Model};
+use crate::pipeline::photos::{align_command, photos_command, CommandParams};
+use std::path::PathBuf;
+
+/// Alignment backend on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum BackendArg {
+    /// ORB + RANSAC + sub-pixel refinement of this crate.
+    Native,
+    /// OpenCV's ORB, BFMatcher and estimateAffinePartial2D (build with --features opencv).
+    Opencv,
+}
+
+/// Transform model on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum ModelArg {
+    /// Rotation, scale, translation.
+    Similarity,
+    /// General affine map.
+    Affine,
+}
+
+/// Alignment options shared by both commands.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AlignOpts {
+    /// Alignment backend.
+    #[arg(long, value_enum, default_value = "native")]
+    pub backend: BackendArg,
+    /// Transform between the photos.
+    #[arg(long, value_enum, default_value = "similarity")]
+    pub model: ModelArg,
+}
+
+impl AlignOpts {
+    fn params(&self) -> CommandParams {
+        let mut p = CommandParams::default();
+        p.align.backend = match self.backend {
+            BackendArg::Native => Backend::Native,
+            BackendArg::Opencv => Backend::OpenCv,
+        };
+        p.align.ransac.model = match self.model {
+            ModelArg::Similarity => Model::Similarity,
+            ModelArg::Affine => Model::Affine,
+        };
+        p
+    }
+}
 
 /// Arguments of `treadwear photos`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Test folder (FORMATS.md): test.toml, before.png, after.png, mass.csv;
+    /// campaign.toml two levels up gives the block width and density.
+    pub testdir: PathBuf,
+    /// Output folder (photos.json, contour and wear-profile CSVs, images).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub opts: AlignOpts,
+}
 
 /// Arguments of `treadwear align`.
 #[derive(Debug, clap::Args)]
-pub struct AlignArgs {}
+pub struct AlignArgs {
+    /// Photo before the wear test (PNG or JPEG).
+    pub before: PathBuf,
+    /// Photo after the wear test.
+    pub after: PathBuf,
+    /// Output folder (alignment.json, after_warped.png, matches.png).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub opts: AlignOpts,
+}
 
 /// Run `treadwear photos`.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("photos", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    let (j, _) = photos_command(&args.testdir, &args.out, &args.opts.params())?;
+    println!(
+        "photo-derived mass loss {:.2} mg (worn area {:.4} mm^2 x {} mm x {} g/mm^3)",
+        j.mass_loss_mg, j.area_mm2, j.width_mm, j.density_g_per_mm3
+    );
+    if let (Some(w), Some(d)) = (j.weighed_mass_loss_mg, j.photo_vs_weighed_percent) {
+        println!("weighed mass loss {w:.2} mg: photo {d:+.1} %");
+    }
+    let a = &j.alignment;
+    println!(
+        "alignment ({}): scale {:.5}, rotation {:.3} deg, shift ({:.2}, {:.2}) px, {} inliers, residual {:.3} px",
+        a.backend, a.scale, a.rotation_deg, a.tx_px, a.ty_px, a.inliers, a.residual_px
+    );
+    for n in &j.notes {
+        println!("note: {n}");
+    }
+    println!("wrote {}", args.out.display());
+    Ok(())
 }
 
 /// Run `treadwear align`.
-pub fn run_align(_args: &AlignArgs) -> Result<()> {
-    Err(Error::stage("align", "not built yet"))
+pub fn run_align(args: &AlignArgs) -> Result<()> {
+    let a = align_command(&args.before, &args.after, &args.out, &args.opts.params())?;
+    println!(
+        "alignment ({}): scale {:.5}, rotation {:.3} deg, shift ({:.2}, {:.2}) px, {} inliers of {} matches, residual {:.3} px",
+        a.backend, a.scale, a.rotation_deg, a.tx_px, a.ty_px, a.inliers, a.matches, a.residual_px
+    );
+    println!("wrote {}", args.out.display());
+    Ok(())
 }

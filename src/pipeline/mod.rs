@@ -5,4 +5,5 @@ pub mod simulate;
 pub mod contour;
 pub mod fit;
 pub mod mesh;
+pub mod photos;
 pub mod samples;

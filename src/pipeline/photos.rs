@@ -32,11 +32,13 @@ pub struct PairParams {
     pub length_mm: f64,
 }
 
-/// Wall time of the chain's parts, s.
+/// Wall time of the chain's parts, s (`align_cpu_s`: CPU time of the
+/// calling thread during the alignment, Linux only).
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct PairTiming {
     pub contour_s: f64,
     pub align_s: f64,
+    pub align_cpu_s: Option<f64>,
     pub wear_s: f64,
 }
 
@@ -66,18 +68,33 @@ pub struct PairResult {
 
 /// Block rectangle of a contour output, as an alignment exclusion.
 fn bbox_rect(b: [u32; 4]) -> [f64; 4] {
-    [b[0] as f64, b[1] as f64, b[2] as f64 + 1.0, b[3] as f64 + 1.0]
+    [
+        b[0] as f64,
+        b[1] as f64,
+        b[2] as f64 + 1.0,
+        b[3] as f64 + 1.0,
+    ]
 }
 
 /// Align a photo pair with the block excluded; the block is found by the
 /// contour stage. Returns the alignment, the grey photos and the time of the
 /// alignment alone.
-pub fn align_pair(before: &RgbImage, after: &RgbImage, exclude: &Exclusion, params: &AlignParams) -> Result<(Alignment, [GrayImage; 2], f64)> {
+pub fn align_pair(
+    before: &RgbImage,
+    after: &RgbImage,
+    exclude: &Exclusion,
+    params: &AlignParams,
+) -> Result<(Alignment, [GrayImage; 2], f64, Option<f64>)> {
+    let c0 = crate::pipeline::samples::thread_cpu_s();
     let t0 = Instant::now();
     let gb = align::to_gray(before);
     let ga = align::to_gray(after);
     let al = align::align(&gb, &ga, exclude, params)?;
-    Ok((al, [gb, ga], t0.elapsed().as_secs_f64()))
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = c0
+        .zip(crate::pipeline::samples::thread_cpu_s())
+        .map(|(a, b)| b - a);
+    Ok((al, [gb, ga], wall, cpu))
 }
 
 /// The photo-pair chain (Section 2.5.1 and 3.3.2): contour of each photo,
@@ -88,20 +105,25 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     let t0 = Instant::now();
     let cb = contour_from_photo(before, &p.contour_before)
         .map_err(|e| Error::stage("before photo", e))?;
-    let ca = contour_from_photo(after, &p.contour_after)
-        .map_err(|e| Error::stage("after photo", e))?;
+    let ca =
+        contour_from_photo(after, &p.contour_after).map_err(|e| Error::stage("after photo", e))?;
     let contour_s = t0.elapsed().as_secs_f64();
     let ex = Exclusion {
         before: vec![bbox_rect(cb.block_mask_bbox)],
         after: vec![bbox_rect(ca.block_mask_bbox)],
     };
-    let (al, gray, align_s) = align_pair(before, after, &ex, &p.align)?;
+    let (al, gray, align_s, align_cpu_s) = align_pair(before, after, &ex, &p.align)?;
     let t1 = Instant::now();
     let a2b = al.after_to_before();
     let after_in_before = PixelContour::new(align::transform_points(&a2b, &ca.pixel.points));
     let scaled = scale_to_mm(&cb.pixel, p.length_mm, Some(cb.top_y_px))?;
     let before_mm = scaled.contour.clone();
-    let after_mm = pixel_to_mm(&after_in_before, scaled.px_per_mm, scaled.x0_px, scaled.top_y_px);
+    let after_mm = pixel_to_mm(
+        &after_in_before,
+        scaled.px_per_mm,
+        scaled.x0_px,
+        scaled.top_y_px,
+    );
     let wear = photo_wear(&before_mm, &after_mm, &p.wear)?;
     Ok(PairResult {
         alignment: al,
@@ -118,6 +140,7 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
         timing: PairTiming {
             contour_s,
             align_s,
+            align_cpu_s,
             wear_s: t1.elapsed().as_secs_f64(),
         },
     })
@@ -209,7 +232,10 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
     positive(&tt, "velocity_mm_s", t.velocity_mm_s)?;
     let hints = t.photo.unwrap_or_default();
     let mut notes = Vec::new();
-    let camp_path = dir.parent().and_then(|p| p.parent()).map(|p| p.join("campaign.toml"));
+    let camp_path = dir
+        .parent()
+        .and_then(|p| p.parent())
+        .map(|p| p.join("campaign.toml"));
     let block = match camp_path.as_ref().filter(|p| p.is_file()) {
         Some(p) => {
             let c: CampaignToml = read_toml(p)?;
@@ -220,13 +246,17 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
             None
         }
     };
-    let cfile = camp_path.clone().unwrap_or_else(|| dir.join("campaign.toml"));
+    let cfile = camp_path
+        .clone()
+        .unwrap_or_else(|| dir.join("campaign.toml"));
     let mut pick = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
         match v {
             Some(v) => positive(&cfile, key, v),
             None => {
                 if block.is_some() {
-                    notes.push(format!("campaign.toml has no [block] {key}: using {default}"));
+                    notes.push(format!(
+                        "campaign.toml has no [block] {key}: using {default}"
+                    ));
                 }
                 Ok(default)
             }
@@ -238,11 +268,17 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
         block.as_ref().and_then(|b| b.density_g_per_mm3),
         1.12e-3,
     )?;
-    let length = match (hints.block_length_mm, block.as_ref().and_then(|b| b.length_mm)) {
+    let length = match (
+        hints.block_length_mm,
+        block.as_ref().and_then(|b| b.length_mm),
+    ) {
         (Some(l), _) => positive(&tt, "photo.block_length_mm", l)?,
         (None, Some(l)) => positive(&cfile, "block.length_mm", l)?,
         (None, None) => {
-            notes.push("no block length in test.toml [photo] or campaign.toml: using the paper's 30 mm".into());
+            notes.push(
+                "no block length in test.toml [photo] or campaign.toml: using the paper's 30 mm"
+                    .into(),
+            );
             30.0
         }
     };
@@ -381,7 +417,12 @@ pub fn profile_csv(w: &PhotoWear) -> String {
 
 /// The before photo (downsampled to at most `max_width` px) with the before
 /// contour (green) and the aligned after contour (magenta).
-pub fn overlay_image(before: &RgbImage, before_px: &PixelContour, after_in_before_px: &PixelContour, max_width: u32) -> RgbImage {
+pub fn overlay_image(
+    before: &RgbImage,
+    before_px: &PixelContour,
+    after_in_before_px: &PixelContour,
+    max_width: u32,
+) -> RgbImage {
     use imageproc::drawing::draw_line_segment_mut;
     let f = before.width().div_ceil(max_width.max(64)).max(1);
     let mut img = if f > 1 {
@@ -391,13 +432,22 @@ pub fn overlay_image(before: &RgbImage, before_px: &PixelContour, after_in_befor
     };
     let sx = img.width() as f64 / before.width() as f64;
     let sy = img.height() as f64 / before.height() as f64;
-    for (c, col) in [(before_px, Rgb([0, 230, 0])), (after_in_before_px, Rgb([255, 0, 255]))] {
+    for (c, col) in [
+        (before_px, Rgb([0, 230, 0])),
+        (after_in_before_px, Rgb([255, 0, 255])),
+    ] {
         let n = c.points.len();
         for i in 0..n {
             let p = c.points[i];
             let q = c.points[(i + 1) % n];
-            let a = (((p[0] + 0.5) * sx - 0.5) as f32, ((p[1] + 0.5) * sy - 0.5) as f32);
-            let b = (((q[0] + 0.5) * sx - 0.5) as f32, ((q[1] + 0.5) * sy - 0.5) as f32);
+            let a = (
+                ((p[0] + 0.5) * sx - 0.5) as f32,
+                ((p[1] + 0.5) * sy - 0.5) as f32,
+            );
+            let b = (
+                ((q[0] + 0.5) * sx - 0.5) as f32,
+                ((q[1] + 0.5) * sy - 0.5) as f32,
+            );
             draw_line_segment_mut(&mut img, a, b, col);
         }
     }
@@ -442,7 +492,11 @@ pub struct CommandParams {
 /// `before_contour.csv`, `after_contour.csv` (both in the before photo's mm
 /// frame), `wear_profile.csv`, `matches.png` (Fig. 10), `overlay.png` and
 /// `after_warped.png` (the after photo in the before frame).
-pub fn photos_command(dir: &Path, out: &Path, params: &CommandParams) -> Result<PhotosJson> {
+pub fn photos_command(
+    dir: &Path,
+    out: &Path,
+    params: &CommandParams,
+) -> Result<(PhotosJson, PairResult)> {
     let t = read_test_folder(dir)?;
     let before = read_photo(&t.before)?;
     let after = read_photo(&t.after)?;
@@ -473,9 +527,30 @@ pub fn photos_command(dir: &Path, out: &Path, params: &CommandParams) -> Result<
     o.write("before_contour.csv", contour_csv(&r.before_mm))?;
     o.write("after_contour.csv", contour_csv(&r.after_mm))?;
     o.write("wear_profile.csv", profile_csv(&r.wear))?;
-    o.write("matches.png", png_bytes(&align::match_image(&r.gray[0], &r.gray[1], &r.alignment, 2400))?)?;
-    o.write("overlay.png", png_bytes(&overlay_image(&before, &r.before_px, &r.after_in_before_px, 2000))?)?;
-    let warped = align::warp_rgb(&after, &r.alignment.before_to_after, before.width(), before.height());
+    o.write(
+        "matches.png",
+        png_bytes(&align::match_image(
+            &r.gray[0],
+            &r.gray[1],
+            &r.alignment,
+            2400,
+        ))?,
+    )?;
+    o.write(
+        "overlay.png",
+        png_bytes(&overlay_image(
+            &before,
+            &r.before_px,
+            &r.after_in_before_px,
+            2000,
+        ))?,
+    )?;
+    let warped = align::warp_rgb(
+        &after,
+        &r.alignment.before_to_after,
+        before.width(),
+        before.height(),
+    );
     o.write("after_warped.png", png_bytes(&warped)?)?;
     let json = PhotosJson {
         mass_loss_mg: r.wear.mass_loss_mg,
@@ -500,29 +575,42 @@ pub fn photos_command(dir: &Path, out: &Path, params: &CommandParams) -> Result<
     };
     o.write_json("photos.json", &json)?;
     o.commit()?;
-    Ok(json)
+    Ok((json, r))
 }
 
 /// `treadwear align BEFORE AFTER --out DIR`: writes `alignment.json`,
 /// `after_warped.png` and `matches.png`. The block is excluded where the
 /// contour stage finds it; if it finds none, the whole photo is used (noted
 /// in `alignment.json`).
-pub fn align_command(before_path: &Path, after_path: &Path, out: &Path, params: &CommandParams) -> Result<AlignmentJson> {
+pub fn align_command(
+    before_path: &Path,
+    after_path: &Path,
+    out: &Path,
+    params: &CommandParams,
+) -> Result<AlignmentJson> {
     let before = read_photo(before_path)?;
     let after = read_photo(after_path)?;
     let mut notes = Vec::new();
     let mut ex = Exclusion::default();
-    for (img, list, name) in [(&before, &mut ex.before, "before"), (&after, &mut ex.after, "after")] {
+    for (img, list, name) in [
+        (&before, &mut ex.before, "before"),
+        (&after, &mut ex.after, "after"),
+    ] {
         match contour_from_photo(img, &params.contour) {
             Ok(c) => list.push(bbox_rect(c.block_mask_bbox)),
-            Err(e) => notes.push(format!("{name}: no block found ({e}); keypoints of the whole photo are used")),
+            Err(e) => notes.push(format!(
+                "{name}: no block found ({e}); keypoints of the whole photo are used"
+            )),
         }
     }
-    let (al, gray, wall) = align_pair(&before, &after, &ex, &params.align)?;
+    let (al, gray, wall, _) = align_pair(&before, &after, &ex, &params.align)?;
     let o = OutDir::new(out)?;
     let warped = align::warp_rgb(&after, &al.before_to_after, before.width(), before.height());
     o.write("after_warped.png", png_bytes(&warped)?)?;
-    o.write("matches.png", png_bytes(&align::match_image(&gray[0], &gray[1], &al, 2400))?)?;
+    o.write(
+        "matches.png",
+        png_bytes(&align::match_image(&gray[0], &gray[1], &al, 2400))?,
+    )?;
     let json = AlignmentJson::new(&al, wall);
     #[derive(Serialize)]
     struct WithNotes<'a> {

@@ -434,7 +434,7 @@ pub fn rms_difference(a: &Affine2, b: &Affine2, pts: &[[f64; 2]]) -> f64 {
 /// Debug image like Fig. 10: before and after side by side (grey,
 /// downsampled so the pair is at most `max_width` px wide), all keypoints as
 /// grey circles, matched keypoints as blue circles and the RANSAC inlier
-/// matches as orange lines.
+/// matches as orange lines (at most ~150 of them, evenly picked).
 pub fn match_image(
     before: &GrayImage,
     after: &GrayImage,
@@ -479,8 +479,16 @@ pub fn match_image(
         let (x, y) = to(al.debug.after_kp[*j], off);
         draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 4, blue);
     }
+    // At most ~150 inlier lines, evenly picked, so the figure stays readable.
+    let n_inl = al.debug.inlier.iter().filter(|&&f| f).count();
+    let every = n_inl.div_ceil(150).max(1);
+    let mut k = 0usize;
     for ([i, j], &inl) in al.debug.matches.iter().zip(&al.debug.inlier) {
         if inl {
+            k += 1;
+            if k % every != 0 {
+                continue;
+            }
             let s = to(al.debug.before_kp[*i], 0.0);
             let e = to(al.debug.after_kp[*j], off);
             draw_line_segment_mut(&mut img, s, e, orange);

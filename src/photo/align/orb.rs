@@ -159,7 +159,10 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
         .map(|x| (-(x * x) as f64 / (2.0 * (sigma as f64).powi(2))).exp())
         .collect();
     let sum: f64 = raw.iter().sum();
-    let mut k: Vec<u32> = raw.iter().map(|v| (v / sum * 4096.0).round() as u32).collect();
+    let mut k: Vec<u32> = raw
+        .iter()
+        .map(|v| (v / sum * 4096.0).round() as u32)
+        .collect();
     let ks: u32 = k.iter().sum();
     k[r as usize] = (k[r as usize] + 4096).saturating_sub(ks);
     let (w, h) = (img.width() as usize, img.height() as usize);
