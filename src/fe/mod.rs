@@ -9,6 +9,7 @@
 //! * [`state`]: committed state and the per-increment contact output.
 
 pub mod assembly;
+pub mod calculix;
 pub mod contact;
 pub mod element;
 pub mod output;

@@ -80,15 +80,11 @@ pub struct SimulateResult {
     pub program: TestProgram,
 }
 
-/// Read a block mesh file (Abaqus `.inp`).
+/// Read a block mesh file (Abaqus `.inp`, as written by `treadwear mesh`).
 pub fn read_mesh(path: &std::path::Path) -> Result<(QuadMesh, String)> {
-    Err(Error::Argument {
-        name: "--mesh".into(),
-        value: path.display().to_string(),
-        reason:
-            "reading .inp meshes needs the mesh reader (mesh::read_inp); use --block LxH meanwhile"
-                .into(),
-    })
+    let text = crate::io::read_text(path)?;
+    let mesh = crate::mesh::read_inp(&text, path)?;
+    Ok((mesh, path.display().to_string()))
 }
 
 /// Build the test program and material from the request (no files written).
@@ -248,4 +244,180 @@ fn write_outputs(req: &SimulateRequest, sim: &Simulation, result: &SimulateResul
     }
     out.commit()?;
     Ok(())
+}
+
+/// One pressure of the CalculiX comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct CcxRow {
+    /// Nominal pressure (MPa).
+    pub pressure_mpa: f64,
+    /// treadwear compression of the bottom centre node (mm).
+    pub compression_fe_mm: f64,
+    /// CalculiX compression at the same plate force (mm).
+    pub compression_ccx_mm: f64,
+    /// treadwear centre contact pressure N/A (MPa).
+    pub centre_pressure_fe_mpa: f64,
+    /// CalculiX −σ_yy at the bottom centre node (MPa).
+    pub centre_pressure_ccx_mpa: f64,
+    /// Whether every bottom node carried pressure in the treadwear solution.
+    pub full_contact: bool,
+    /// treadwear Newton iterations and wall time of the compression.
+    pub fe_newton_iterations: usize,
+    /// Wall time (s).
+    pub fe_wall_s: f64,
+}
+
+/// The CalculiX peer comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct CcxComparison {
+    /// Rows per pressure.
+    pub rows: Vec<CcxRow>,
+    /// ccx wall time for the whole F(δ) curve (s).
+    pub ccx_wall_s: f64,
+    /// ccx increments.
+    pub ccx_increments: usize,
+}
+
+/// Is `ccx` on the PATH?
+pub fn ccx_available() -> bool {
+    std::process::Command::new("ccx")
+        .arg("-v")
+        .output()
+        .map(|o| o.status.success() || !o.stdout.is_empty())
+        .unwrap_or(false)
+}
+
+/// treadwear's frictionless compression (Table 4 Steps 1-2, μ = 0) of `mesh`
+/// with the hyperelastic `yeoh` at `p`.
+pub fn fe_compression(
+    mesh: &QuadMesh,
+    yeoh: &crate::material::Yeoh,
+    p: f64,
+) -> Result<(Simulation, f64)> {
+    let model = Model::block(mesh, yeoh)?;
+    let program = TestProgram {
+        pressure_mpa: p,
+        velocity_mm_s: 100.0,
+        area_mm: model.top_length(),
+        lift_mm: 1.0,
+        contact_dt_s: 1e-2,
+        loading_dt_s: 1.0,
+        acceleration_mm_s2: 49050.0,
+        mu_alu: 0.0,
+        mu_sp: 0.0,
+        aluminium_track_mm: 100.0,
+        abrasive_track_mm: 200.0,
+        mu_transition_mm: 1.0,
+    };
+    let mut steps = program.steps();
+    steps.truncate(2);
+    let solver = Solver::new(
+        &model,
+        Params {
+            keep_frames: false,
+            ..Params::default()
+        },
+    )?;
+    let t0 = std::time::Instant::now();
+    let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(e) = &sim.failure {
+        return Err(e.clone().into());
+    }
+    Ok((sim, wall))
+}
+
+/// Run treadwear and CalculiX on the frictionless compression of the glued
+/// block (flat bottom) at the given pressures; `work` is a scratch folder
+/// for the ccx job (created, left for inspection).
+pub fn compare_with_calculix(
+    mesh: &QuadMesh,
+    yeoh: &crate::material::Yeoh,
+    pressures: &[f64],
+    work: &std::path::Path,
+) -> Result<CcxComparison> {
+    use crate::fe::calculix;
+    let mut fe = Vec::new();
+    for &p in pressures {
+        let (sim, wall) = fe_compression(mesh, yeoh, p)?;
+        fe.push((p, sim, wall));
+    }
+    let dmax = fe
+        .iter()
+        .map(|f| f.1.steps[1].compression_mm)
+        .fold(0.0, f64::max)
+        * 1.15;
+    let centre = fe[0].1.centre_node;
+    let increments = 40;
+    let deck = calculix::compression_deck(mesh, yeoh, dmax, increments, centre);
+    std::fs::create_dir_all(work).map_err(|e| Error::io(work, e))?;
+    let inp = work.join("compress.inp");
+    std::fs::write(&inp, &deck.text).map_err(|e| Error::io(&inp, e))?;
+    let t0 = std::time::Instant::now();
+    let out = std::process::Command::new("ccx")
+        .arg("-i")
+        .arg("compress")
+        .current_dir(work)
+        .env("OMP_NUM_THREADS", "1")
+        .env("CCX_NPROC_EQUATION_SOLVER", "1")
+        .output()
+        .map_err(|e| Error::io("ccx", e))?;
+    let ccx_wall = t0.elapsed().as_secs_f64();
+    let dat = std::fs::read_to_string(work.join("compress.dat")).unwrap_or_default();
+    let frd = std::fs::read_to_string(work.join("compress.frd")).unwrap_or_default();
+    let totals = calculix::parse_totals(&dat);
+    let stress = calculix::parse_frd(&frd, "STRESS", deck.centre_node);
+    if totals.len() < 3 || stress.len() != totals.len() {
+        return Err(Error::stage(
+            format!("ccx in {}", work.display()),
+            format!(
+                "unexpected output ({} force totals, {} stress blocks); ccx said: {}",
+                totals.len(),
+                stress.len(),
+                String::from_utf8_lossy(&out.stdout)
+                    .lines()
+                    .rev()
+                    .take(5)
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            ),
+        ));
+    }
+    let mut f = vec![0.0];
+    let mut d = vec![0.0];
+    let mut syy = vec![0.0];
+    for ((t, rf), s) in totals.iter().zip(&stress) {
+        f.push(rf[1].abs());
+        d.push(t * dmax);
+        syy.push(-s[1]);
+    }
+    let mut rows = Vec::new();
+    for (p, sim, wall) in &fe {
+        let target = p * Model::block(mesh, yeoh)?.top_length();
+        let dc = calculix::interpolate(&f, &d, target)
+            .ok_or_else(|| Error::stage("ccx", format!("force {target} N/mm not reached")))?;
+        let pc = calculix::interpolate(&d, &syy, dc).unwrap_or(f64::NAN);
+        let last = sim.history.increments.last().unwrap();
+        let bottom = mesh.node_set("bottom").unwrap_or(&[]);
+        let full_contact = last
+            .nodes
+            .iter()
+            .filter(|n| bottom.contains(&n.node))
+            .all(|n| n.normal_force_n > 0.0);
+        rows.push(CcxRow {
+            pressure_mpa: *p,
+            compression_fe_mm: sim.steps[1].compression_mm,
+            compression_ccx_mm: dc,
+            centre_pressure_fe_mpa: sim.steps[1].center_pressure_mpa,
+            centre_pressure_ccx_mpa: pc,
+            full_contact,
+            fe_newton_iterations: sim.steps.iter().map(|s| s.newton_iterations).sum(),
+            fe_wall_s: *wall,
+        });
+    }
+    Ok(CcxComparison {
+        rows,
+        ccx_wall_s: ccx_wall,
+        ccx_increments: totals.len(),
+    })
 }
