@@ -486,7 +486,7 @@ pub fn match_image(
     for ([i, j], &inl) in al.debug.matches.iter().zip(&al.debug.inlier) {
         if inl {
             k += 1;
-            if k % every != 0 {
+            if !k.is_multiple_of(every) {
                 continue;
             }
             let s = to(al.debug.before_kp[*i], 0.0);

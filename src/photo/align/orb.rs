@@ -171,7 +171,7 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
     for y in 0..h {
         let row = &src[y * w..(y + 1) * w];
         let out = &mut tmp[y * w..(y + 1) * w];
-        for x in 0..w {
+        for (x, o) in out.iter_mut().enumerate() {
             let mut acc = 2048u32;
             if x as i32 >= r && (x as i32) + r < w as i32 {
                 let base = x - r as usize;
@@ -184,7 +184,7 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
                     acc += kv * row[xx] as u32;
                 }
             }
-            out[x] = (acc >> 12).min(255) as u8;
+            *o = (acc >> 12).min(255) as u8;
         }
     }
     let mut out = vec![0u8; w * h];
