@@ -167,13 +167,13 @@ fn yeoh_plot(points: &[TestPoint], fit: &YeohFit, data: &Path) -> Plot {
     }
     Plot {
         title: format!(
-            "Yeoh long-term fit of {}: C10 = {:.5}, C20 = {:.5}, C30 = {:.5} MPa",
+            "Yeoh long-term fit of {}: C10 = {}, C20 = {}, C30 = {} MPa",
             data.file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default(),
-            fit.c[0],
-            fit.c[1],
-            fit.c[2]
+            sig(fit.c[0]),
+            sig(fit.c[1]),
+            sig(fit.c[2])
         ),
         x_label: "stretch λ1 [-]".into(),
         y_label: "nominal stress [MPa]".into(),
@@ -317,5 +317,15 @@ fn prony_plot(points: &[MasterPoint], fit: &PronyFit, data: &Path) -> Plot {
         x_scale: Scale::Log,
         y_scale: Scale::Log,
         series,
+    }
+}
+
+/// Five significant digits, plain or in exponent form.
+fn sig(v: f64) -> String {
+    if v == 0.0 || (1e-2..1e4).contains(&v.abs()) {
+        let d = (4 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
+        format!("{v:.d$}")
+    } else {
+        format!("{v:.4e}")
     }
 }
