@@ -2,4 +2,5 @@
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
 
 pub mod fit;
+pub mod mesh;
 pub mod samples;
