@@ -43,7 +43,7 @@ pub fn run(args: &Args) -> Result<()> {
 }
 
 /// One line per case: image size, truth area and weighed mass loss, and the
-/// time `render_pair` took (wall and CPU of the rendering thread).
+/// time `render_pair` took (wall, and CPU of all threads).
 fn print_reports(reports: &[samples::CaseReport]) {
     println!(
         "{:<18} {:>11} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9}",

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::io::OutDir;
 use crate::synth::campaign::{self, CampaignSpec};
-use crate::synth::{bench_cases, render_pair, CaseSpec, SynthPair, Truth};
+use crate::synth::{bench_case, bench_cases, render_pair, CaseSpec, SynthPair, Truth};
 use std::path::Path;
 use std::time::Instant;
 
@@ -17,8 +17,8 @@ pub struct CaseReport {
     pub image_size_px: [u32; 2],
     /// Wall time of `render_pair`, s.
     pub render_s: f64,
-    /// CPU time of the rendering thread, s (Linux; None elsewhere). On a
-    /// shared machine this is the figure to compare.
+    /// CPU time of the process while rendering, s (Linux; None elsewhere):
+    /// all threads, so on a shared machine this is the figure to compare.
     pub render_cpu_s: Option<f64>,
     /// The truth.
     pub truth: Truth,
@@ -114,21 +114,26 @@ pub fn test_folder_files(
     Ok(())
 }
 
-/// On-CPU time of the calling thread, s, from `/proc/thread-self/schedstat`
-/// (Linux; None elsewhere).
-pub fn thread_cpu_s() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+/// User + system CPU time of this process, s, from `/proc/self/stat`
+/// (fields 14 and 15, in clock ticks of 1/100 s, the USER_HZ of Linux;
+/// None elsewhere).
+pub fn process_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // the command name (field 2) is in parentheses and may contain spaces
+    let rest = &s[s.rfind(')')? + 1..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // rest starts at field 3, so utime (14) and stime (15) are at 11 and 12
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 /// Render one case and time it: (pair, wall s, CPU s).
 pub fn render_timed(spec: &CaseSpec) -> Result<(SynthPair, f64, Option<f64>)> {
-    let c0 = thread_cpu_s();
+    let c0 = process_cpu_s();
     let t0 = Instant::now();
     let pair = render_pair(spec)?;
     let wall = t0.elapsed().as_secs_f64();
-    let cpu = match (c0, thread_cpu_s()) {
+    let cpu = match (c0, process_cpu_s()) {
         (Some(a), Some(b)) => Some(b - a),
         _ => None,
     };
@@ -145,20 +150,17 @@ pub fn select_bench_cases(names: &[String]) -> Result<Vec<CaseSpec>> {
     names
         .iter()
         .map(|n| {
-            all.iter()
-                .find(|c| &c.name == n)
-                .cloned()
-                .ok_or_else(|| Error::Argument {
-                    name: "--cases".into(),
-                    value: n.clone(),
-                    reason: format!(
-                        "unknown bench case (known: {})",
-                        all.iter()
-                            .map(|c| c.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                })
+            bench_case(n).ok_or_else(|| Error::Argument {
+                name: "--cases".into(),
+                value: n.clone(),
+                reason: format!(
+                    "unknown bench case (known: {})",
+                    all.iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })
         })
         .collect()
 }

@@ -14,6 +14,8 @@
 //! - [`raster`]: exact area coverage (anti-aliasing) of the outline.
 //! - [`nuisance`]: defocus, sensor noise, JPEG.
 //! - [`render`]: both photos and the [`Truth`].
+//! - [`campaign`]: friction and wear characteristics, material file and
+//!   validation tests of a sample campaign (`FORMATS.md`).
 
 pub mod campaign;
 pub mod noise;
@@ -28,6 +30,6 @@ pub mod transform;
 pub mod truth;
 
 pub use render::{render_pair, SynthPair};
-pub use spec::{bench_cases, CaseSpec, FIELD_MM};
+pub use spec::{bench_case, bench_cases, CaseSpec, FIELD_MM};
 pub use transform::Mat3;
 pub use truth::Truth;

@@ -92,7 +92,8 @@ pub fn expose(buf: &[f32], w: usize, h: usize, sigma: f64, rng: &mut Rng) -> Rgb
     img
 }
 
-/// JPEG encode + decode with the `image` crate (baseline, 4:2:0 chroma).
+/// JPEG encode + decode with the `image` crate (baseline; its encoder does
+/// not subsample the chroma).
 pub fn jpeg_round_trip(img: &RgbImage, quality: u8) -> Result<RgbImage> {
     let mut bytes = Vec::new();
     let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality);

@@ -1,5 +1,9 @@
 //! Rendering of the before/after photo pair.
 //!
+//! The shading of rows runs on up to four threads (bands of rows); noise
+//! and everything else is sequential, so the output is the same for any
+//! number of threads.
+//!
 //! Every pixel of both photos is the same scene seen through that photo's
 //! camera: the pixel centre is mapped back to scene millimetres, the board,
 //! mount and glue are evaluated there, and the rubber is blended in with the
@@ -183,11 +187,9 @@ fn render_photo(
     let field_x0 = 0.5 * spec.block_length_mm - 0.5 * FIELD_MM[0];
     let (vig, grad) = (spec.vignetting as f32, spec.gradient);
     let len = spec.block_length_mm;
-    let mut buf = vec![0.0f32; 3 * w * h];
-    for r in 0..h {
+    let shade_row = |r: usize, row: &mut [f32]| {
         let p0 = apply(&inv, [0.0, r as f64]);
         let (dx, dy) = (inv[0][0], inv[1][0]);
-        let row = &mut buf[3 * r * w..3 * (r + 1) * w];
         let dr2 = (r as f64 - cc[1]).powi(2);
         for c in 0..w {
             let x = p0[0] + dx * c as f64;
@@ -219,7 +221,25 @@ fn render_photo(
             o[1] = col[1] * light;
             o[2] = col[2] * light;
         }
-    }
+    };
+    // Rows are independent pure functions of the scene, so they are shaded
+    // in parallel bands; the result does not depend on the thread count.
+    let mut buf = vec![0.0f32; 3 * w * h];
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .clamp(1, 4);
+    let band = h.div_ceil(threads);
+    std::thread::scope(|sc| {
+        for (b, chunk) in buf.chunks_mut(3 * w * band).enumerate() {
+            let shade_row = &shade_row;
+            sc.spawn(move || {
+                for (i, row) in chunk.chunks_mut(3 * w).enumerate() {
+                    shade_row(b * band + i, row);
+                }
+            });
+        }
+    });
     drop(cov);
     gaussian_blur_rgb(&mut buf, w, h, spec.defocus_px);
     let mut rng = Rng::derive(spec.seed, 10 + photo);

@@ -139,6 +139,18 @@ impl CaseSpec {
     }
 }
 
+impl Default for CaseSpec {
+    /// `CaseSpec::new("case", 1)`.
+    fn default() -> Self {
+        CaseSpec::new("case", 1)
+    }
+}
+
+/// The benchmark case called `name`, if any.
+pub fn bench_case(name: &str) -> Option<CaseSpec> {
+    bench_cases().into_iter().find(|c| c.name == name)
+}
+
 /// The benchmark cases, from easy to hard: one nuisance at a time at
 /// 40 px/mm, then low (20 px/mm) and high (60 px/mm, 8.6 MP) resolution and
 /// all nuisances together. Each has its own non-trivial camera change
