@@ -1,6 +1,7 @@
 //! The only place where files meet stages: read inputs, call the pure stage
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
 
+pub mod contour;
 pub mod fit;
 pub mod mesh;
 pub mod samples;
