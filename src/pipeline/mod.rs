@@ -1,5 +1,6 @@
 //! The only place where files meet stages: read inputs, call the pure stage
 //! functions, write outputs through staged [`crate::io::OutDir`]s.
+pub mod simulate;
 
 pub mod contour;
 pub mod fit;
