@@ -21,8 +21,7 @@ use crate::compare::bottom_curve;
 use crate::error::{Error, Result};
 use crate::io::OutDir;
 use crate::photo::align::{rms_difference, Affine2, Backend};
-use crate::pipeline::photos::{photos_command, png_bytes, CommandParams};
-use crate::pipeline::samples::thread_cpu_s;
+use crate::pipeline::photos::{photos_command, png_bytes, thread_cpu_s, CommandParams};
 use std::time::Instant;
 
 /// Arguments of `treadwear bench photos`.

@@ -66,6 +66,14 @@ pub struct PairResult {
     pub timing: PairTiming,
 }
 
+/// On-CPU time of the calling thread, s, from `/proc/thread-self/schedstat`
+/// (Linux; `None` elsewhere).
+pub fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 /// Block rectangle of a contour output, as an alignment exclusion.
 fn bbox_rect(b: [u32; 4]) -> [f64; 4] {
     [
@@ -85,15 +93,13 @@ pub fn align_pair(
     exclude: &Exclusion,
     params: &AlignParams,
 ) -> Result<(Alignment, [GrayImage; 2], f64, Option<f64>)> {
-    let c0 = crate::pipeline::samples::thread_cpu_s();
+    let c0 = thread_cpu_s();
     let t0 = Instant::now();
     let gb = align::to_gray(before);
     let ga = align::to_gray(after);
     let al = align::align(&gb, &ga, exclude, params)?;
     let wall = t0.elapsed().as_secs_f64();
-    let cpu = c0
-        .zip(crate::pipeline::samples::thread_cpu_s())
-        .map(|(a, b)| b - a);
+    let cpu = c0.zip(thread_cpu_s()).map(|(a, b)| b - a);
     Ok((al, [gb, ga], wall, cpu))
 }
 
