@@ -196,6 +196,32 @@ pub fn bench_contours() -> Vec<(String, Contour)> {
     v
 }
 
+/// Ground-truth contours of the generated photo cases (before = pre-conditioned,
+/// after = worn; dense noise-free CCW polylines, mm): (name, contour, exact area).
+pub fn synth_contours() -> Result<Vec<(String, Contour, f64)>> {
+    let mut v = Vec::new();
+    for case in crate::synth::bench_cases() {
+        let sh = crate::synth::shape::block_shapes(&crate::synth::shape::ShapeParams {
+            length_mm: case.block_length_mm,
+            height_mm: case.block_height_mm,
+            wear_depth_mm: case.wear_depth_mm,
+            particles: 0,
+            seed: case.seed,
+        })?;
+        v.push((
+            format!("{} before", case.name),
+            Contour::new(sh.before_poly.clone()),
+            sh.before_area,
+        ));
+        v.push((
+            format!("{} after", case.name),
+            Contour::new(sh.after_poly.clone()),
+            sh.after_area,
+        ));
+    }
+    Ok(v)
+}
+
 /// Run the benchmark.
 pub fn run(args: &Args) -> Result<()> {
     let r = args.repeats.max(1);
@@ -281,6 +307,66 @@ pub fn run(args: &Args) -> Result<()> {
                 );
             }
         }
+    }
+    println!();
+    println!("generated photo cases, ground-truth contours (noise-free, dense)");
+    println!(
+        "  {:<22} {:>6} {:>7} {:>8} | {:>6} {:>9} | {:>6} {:>9} | {:>6} {:>9} {:>7} | {:>9}",
+        "case",
+        "points",
+        "fit ms",
+        "max dev",
+        "SJ 225",
+        "area 225",
+        "SJ 256",
+        "area 256",
+        "SJ1026",
+        "area 1026",
+        "ms 1026",
+        "bnd dev"
+    );
+    for (name, c, _exact) in synth_contours()? {
+        let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(&c, &params.smoothing));
+        let fit = fit?;
+        let mut row = Vec::new();
+        let mut t1026 = 0.0;
+        let mut bnd: f64 = 0.0;
+        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
+            let sp = SeedParams { nx, ny };
+            let reps = if nx == 54 { r } else { 1 };
+            let (t, res) = time_ms(reps, || {
+                let seed = seed_edges(&fit.spline, &sp)?;
+                let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+                Ok::<_, crate::Error>(m)
+            });
+            match res {
+                Ok(m) => {
+                    let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                    bnd = bnd.max(b.max_node_dev_mm);
+                    row.push(format!(
+                        "{:>6.3} {:>+8.4}%",
+                        m.quality.min_scaled_jacobian,
+                        100.0 * b.area_rel_error
+                    ));
+                }
+                Err(e) => row.push(format!("FAILED: {e}")),
+            }
+            if nx == 54 {
+                t1026 = t;
+            }
+        }
+        println!(
+            "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
+            name,
+            c.points.len(),
+            t_fit,
+            fit.max_dev_mm,
+            row[0],
+            row[1],
+            row[2],
+            t1026,
+            bnd
+        );
     }
     println!();
     println!(

@@ -30,6 +30,15 @@
 //! is robust (monotone), and the result does not depend on where knots were
 //! inserted. The `splines` crate only interpolates.
 //!
+//! A single global `lambda` rounds real sharp corners (the glued top
+//! corners) as much as it smooths the noise on straight sides. So the fit is
+//! repeated (`adaptive_passes`, default 2) with a locally weighted penalty
+//! `sum_j w_j |Delta^2 c_j|^2`, `w_j = 1 / (1 + b_j / (4 sigma^2))`, where `b_j`
+//! is the mean squared residual of the data near control point `j`: where
+//! the residual is at the noise level `w_j ~ 0.8`, at a corner that the fit
+//! cuts off `w_j << 1`; `lambda` is searched again so that the budget `s` is
+//! still met exactly (the smoothing moves from the corners to the sides).
+//!
 //! Default budget: `s = m sigma^2` (m points) with the noise level `sigma`
 //! estimated from the data (median of the normal components of second
 //! differences, `sigma = MAD / 0.6745 / sqrt(6)`, at least
@@ -42,8 +51,10 @@
 
 use super::{Contour, GeometryError};
 use faer::prelude::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
+use std::sync::OnceLock;
 
 /// Parameters of the smoothing fit.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,6 +69,8 @@ pub struct SmoothingParams {
     pub points_per_knot: f64,
     /// Upper bound on the number of knot spans.
     pub max_knots: usize,
+    /// Refits with a locally relaxed penalty at systematic misfit (corners).
+    pub adaptive_passes: usize,
 }
 
 impl Default for SmoothingParams {
@@ -65,9 +78,10 @@ impl Default for SmoothingParams {
         SmoothingParams {
             smoothing: None,
             sigma_mm: None,
-            sigma_floor_mm: 0.002,
+            sigma_floor_mm: 0.0002,
             points_per_knot: 2.0,
             max_knots: 4000,
+            adaptive_passes: 2,
         }
     }
 }
@@ -386,19 +400,25 @@ pub fn chord_length_params(pts: &[[f64; 2]]) -> Vec<f64> {
 
 /// Noise level of a densely sampled closed contour: robust scale of the
 /// normal components of the second differences `p_{k-1} - 2 p_k + p_{k+1}`
-/// (variance `6 sigma^2` for independent normal scatter sigma), so
+/// (variance `6 sigma^2` for independent normal scatter sigma; the normal is
+/// taken from the chord `p_{k+2} - p_{k-2}`), so
 /// `sigma = median(|r_k|) / 0.6745 / sqrt(6)`. Corners are outliers and do not
 /// move the median; exactly collinear triples (noise-free straight pieces such
 /// as a user-set top line) are left out.
 pub fn estimate_noise(pts: &[[f64; 2]]) -> f64 {
     let m = pts.len();
+    if m < 5 {
+        return 0.0;
+    }
     let mut r: Vec<f64> = (0..m)
         .filter_map(|k| {
             let a = pts[(k + m - 1) % m];
             let b = pts[k];
             let c = pts[(k + 1) % m];
-            let tx = c[0] - a[0];
-            let ty = c[1] - a[1];
+            // Tangent over a wider baseline (k-2 .. k+2): less tilted by the scatter.
+            let (aa, cc) = (pts[(k + m - 2) % m], pts[(k + 2) % m]);
+            let tx = cc[0] - aa[0];
+            let ty = cc[1] - aa[1];
             let l = tx.hypot(ty);
             if l == 0.0 {
                 return None;
@@ -424,6 +444,7 @@ struct Design {
     /// B^T B as a cyclic band: `btb[j][o]` = A[j][(j + o - 3) mod n].
     btb: Vec<[f64; 7]>,
     rhs: Mat<f64>,
+    symbolic: OnceLock<SymbolicLlt<usize>>,
 }
 
 impl Design {
@@ -446,27 +467,38 @@ impl Design {
             }
             rows.push((i, w));
         }
-        Design { n, rows, btb, rhs }
+        Design {
+            n,
+            rows,
+            btb,
+            rhs,
+            symbolic: OnceLock::new(),
+        }
     }
 
     /// Solve the penalised normal equations for `lambda`.
-    fn solve(&self, lambda: f64) -> Result<Vec<[f64; 2]>, GeometryError> {
+    /// Solve the penalised normal equations for `lambda` and the penalty
+    /// weights `w` (one per second difference `c_{j-1} - 2 c_j + c_{j+1}`).
+    fn solve(&self, lambda: f64, w: &[f64]) -> Result<Vec<[f64; 2]>, GeometryError> {
         let n = self.n;
         let mut band = self.btb.clone();
-        // D^T D for cyclic second differences: stencil 1 -4 6 -4 1.
-        let dtd = [0.0, 1.0, -4.0, 6.0, -4.0, 1.0, 0.0];
-        for row in band.iter_mut() {
-            for o in 0..7 {
-                row[o] += lambda * dtd[o];
+        // D^T W D for cyclic second differences.
+        let v = [1.0, -2.0, 1.0];
+        for (j, wj) in w.iter().enumerate() {
+            for a in 0..3 {
+                let row = (j + n + a - 1) % n;
+                for b in 0..3 {
+                    // column (j + b - 1) relative to row (j + a - 1): offset b - a
+                    band[row][3 + b - a] += lambda * wj * v[a] * v[b];
+                }
             }
         }
+        // Fixed pattern (all 7 band entries) so the symbolic factorisation is reused.
         let mut trip = Vec::with_capacity(7 * n);
         for (j, row) in band.iter().enumerate() {
             for (o, v) in row.iter().enumerate() {
-                if *v != 0.0 {
-                    let col = (j + n + o - 3) % n;
-                    trip.push(Triplet::new(j, col, *v));
-                }
+                let col = (j + n + o - 3) % n;
+                trip.push(Triplet::new(j, col, *v));
             }
         }
         let fail = |why: String| {
@@ -478,11 +510,54 @@ impl Design {
         };
         let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
             .map_err(|e| fail(format!("{e:?}")))?;
-        let llt = a
-            .sp_cholesky(Side::Lower)
+        let symbolic = match self.symbolic.get() {
+            Some(s) => s.clone(),
+            None => {
+                let s = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+                    .map_err(|e| fail(format!("{e:?}")))?;
+                let _ = self.symbolic.set(s.clone());
+                s
+            }
+        };
+        let llt = Llt::try_new_with_symbolic(symbolic, a.as_ref(), Side::Lower)
             .map_err(|e| fail(format!("{e:?}")))?;
         let x = llt.solve(&self.rhs);
         Ok((0..n).map(|j| [x[(j, 0)], x[(j, 1)]]).collect())
+    }
+
+    /// Mean squared residual of the data in spans `j-2 ..= j+2`, per control point `j`
+    /// (the second difference centred at `j` acts on spans `j-2 .. j+1`).
+    fn local_misfit(&self, pts: &[[f64; 2]], coef: &[[f64; 2]]) -> Vec<f64> {
+        let n = self.n;
+        let mut sum = vec![0.0; n];
+        let mut cnt = vec![0usize; n];
+        for ((i, w), p) in self.rows.iter().zip(pts) {
+            let mut s = [0.0; 2];
+            for r in 0..4 {
+                let c = coef[(i + r) % n];
+                s[0] += w[r] * c[0];
+                s[1] += w[r] * c[1];
+            }
+            sum[*i] += (s[0] - p[0]).powi(2) + (s[1] - p[1]).powi(2);
+            cnt[*i] += 1;
+        }
+        // Span i carries control points i..i+3; the difference centred at j
+        // uses c_{j-1..j+1}, touched by spans j-4 ..= j+1.
+        (0..n)
+            .map(|j| {
+                let (mut a, mut k) = (0.0, 0usize);
+                for d in 0..6 {
+                    let i = (j + 2 * n - 4 + d) % n;
+                    a += sum[i];
+                    k += cnt[i];
+                }
+                if k > 0 {
+                    a / k as f64
+                } else {
+                    0.0
+                }
+            })
+            .collect()
     }
 
     fn rss(&self, pts: &[[f64; 2]], coef: &[[f64; 2]]) -> f64 {
@@ -501,6 +576,48 @@ impl Design {
             })
             .sum()
     }
+}
+
+/// Bisection on log10(lambda) (lambda relative to the data weight per span)
+/// for `RSS(lambda) = s`; returns (coefficients, RSS, log10 lambda / scale).
+fn search_lambda(
+    design: &Design,
+    pts: &[[f64; 2]],
+    w: &[f64],
+    s: f64,
+    scale: f64,
+) -> Result<(Vec<[f64; 2]>, f64, f64), GeometryError> {
+    let (mut lo, mut hi) = (-10.0_f64, 12.0_f64);
+    let eval = |lg: f64| -> Result<(Vec<[f64; 2]>, f64), GeometryError> {
+        let coef = design.solve(scale * 10f64.powf(lg), w)?;
+        let rss = design.rss(pts, &coef);
+        Ok((coef, rss))
+    };
+    let mut best = eval(lo)?;
+    let mut best_lg = lo;
+    if best.1 < s {
+        let top = eval(hi)?;
+        if top.1 <= s {
+            best = top;
+            best_lg = hi;
+        } else {
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let r = eval(mid)?;
+                if r.1 <= s {
+                    lo = mid;
+                    best = r;
+                    best_lg = mid;
+                } else {
+                    hi = mid;
+                }
+                if (s - best.1).abs() <= 2e-4 * s || hi - lo < 1e-6 {
+                    break;
+                }
+            }
+        }
+    }
+    Ok((best.0, best.1, best_lg))
 }
 
 /// Fit the smoothing spline to a closed contour (see the module doc).
@@ -539,40 +656,28 @@ pub fn fit_smoothing_spline(
         .unwrap_or_else(|| estimate_noise(pts).max(params.sigma_floor_mm));
     let s = params.smoothing.unwrap_or(m as f64 * sigma * sigma);
     let design = Design::new(pts, &t, n);
-
-    // Bisection on log10(lambda); lambda is relative to the data weight per span.
     let scale = m as f64 / n as f64;
-    let (mut lo, mut hi) = (-10.0_f64, 12.0_f64);
-    let eval = |lg: f64| -> Result<(Vec<[f64; 2]>, f64), GeometryError> {
-        let coef = design.solve(scale * 10f64.powf(lg))?;
-        let rss = design.rss(pts, &coef);
-        Ok((coef, rss))
+    let mut w = vec![1.0; n];
+    let mut result = search_lambda(&design, pts, &w, s, scale)?;
+    // Locally relaxed penalty (see the module doc): where the residuals are
+    // systematically above the noise (a sharp corner rounded off), the
+    // penalty weight drops, then lambda is searched again for the budget.
+    let sigma2 = if params.smoothing.is_some() {
+        s / m as f64
+    } else {
+        sigma * sigma
     };
-    let mut best = eval(lo)?;
-    let mut best_lg = lo;
-    if best.1 < s {
-        let top = eval(hi)?;
-        if top.1 <= s {
-            best = top;
-            best_lg = hi;
-        } else {
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                let r = eval(mid)?;
-                if r.1 <= s {
-                    lo = mid;
-                    best = r;
-                    best_lg = mid;
-                } else {
-                    hi = mid;
-                }
-                if (s - best.1).abs() <= 1e-4 * s || hi - lo < 1e-6 {
-                    break;
-                }
-            }
+    for _ in 0..params.adaptive_passes {
+        if sigma2 <= 0.0 {
+            break;
         }
+        let misfit = design.local_misfit(pts, &result.0);
+        for (wj, b) in w.iter_mut().zip(&misfit) {
+            *wj = 1.0 / (1.0 + b / (4.0 * sigma2));
+        }
+        result = search_lambda(&design, pts, &w, s, scale)?;
     }
-    let (coef, rss) = best;
+    let (coef, rss, best_lg) = result;
     let spline = BSpline::from_control_points(coef);
     let mut max_dev: f64 = 0.0;
     let mut sum2 = 0.0;

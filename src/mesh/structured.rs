@@ -12,8 +12,8 @@
 //!    `x(i,j) = (1-eta) B_i + eta T_i + (1-xi) L_j + xi R_j
 //!             - [(1-xi)(1-eta) B_0 + xi(1-eta) B_nx + (1-xi) eta T_0 + xi eta T_nx]`.
 //! 2. Winslow smoothing (default; Laplace is the option with `beta = 0`,
-//!    `alpha = gamma = 1`): successive over-relaxation sweeps (omega = 1.6;
-//!    plain Gauss-Seidel needs ~10x more sweeps on a 54 x 19 grid) of
+//!    `alpha = gamma = 1`): successive over-relaxation sweeps (omega = 1.8;
+//!    plain Gauss-Seidel needs ~5x more sweeps on a 54 x 19 grid) of
 //!    `alpha x_{xi xi} - 2 beta x_{xi eta} + gamma x_{eta eta} = 0`,
 //!    `alpha = |x_eta|^2, beta = x_xi . x_eta, gamma = |x_xi|^2`, which keeps
 //!    grid lines from folding on concave boundaries (a Laplace smoother can).
@@ -67,7 +67,7 @@ impl Default for StructuredParams {
             smoother: Smoother::Winslow,
             max_iterations: 400,
             tolerance: 1e-4,
-            omega: 1.6,
+            omega: 1.8,
             slide_sides: true,
             quality: QualityParams::default(),
         }

@@ -99,11 +99,12 @@ impl View {
     }
 }
 
-/// Shortest round-trip text of a coordinate, without very long decimal
-/// expansions (exponent form outside 1e-3..1e6).
+/// Text of a coordinate: the shortest round-trip form (exponent form outside
+/// 1e-3..1e6), cut to at most 20 characters (CalculiX reads at most 20
+/// characters per number), which keeps >= 14 significant digits.
 fn num(v: f64) -> String {
     let a = v.abs();
-    if v == 0.0 {
+    let s = if v == 0.0 {
         "0.0".to_string()
     } else if (1e-3..1e6).contains(&a) {
         let s = format!("{v}");
@@ -114,5 +115,13 @@ fn num(v: f64) -> String {
         }
     } else {
         format!("{v:e}")
+    };
+    if s.len() <= 20 {
+        return s;
     }
+    (1..=16)
+        .rev()
+        .map(|p| format!("{v:.p$e}"))
+        .find(|s| s.len() <= 20)
+        .unwrap_or(s)
 }
