@@ -9,9 +9,10 @@ use treadwear::mesh::{
 };
 
 fn params(nx: usize, ny: usize) -> MeshParams {
-    let mut p = MeshParams::default();
-    p.seed = SeedParams { nx, ny };
-    p
+    MeshParams {
+        seed: SeedParams { nx, ny },
+        ..MeshParams::default()
+    }
 }
 
 /// Goal: the mesh of a disc has the area of the inscribed polygon through
