@@ -151,7 +151,13 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn time_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+fn time_ms<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, T) {
+    let (med, _, r) = time_ms_min(repeats, f);
+    (med, r)
+}
+
+/// Median and minimum wall time (ms) of `repeats` runs, and the last result.
+fn time_ms_min<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
     let mut t = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
@@ -160,7 +166,8 @@ fn time_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
         t.push(s.elapsed().as_secs_f64() * 1e3);
         last = Some(r);
     }
-    (median(t), last.expect("at least one run"))
+    let min = t.iter().copied().fold(f64::INFINITY, f64::min);
+    (median(t), min, last.expect("at least one run"))
 }
 
 /// The contour cases of the benchmark: (name, contour).
@@ -241,6 +248,7 @@ pub fn run(args: &Args) -> Result<()> {
         30.0 * 11.245 * 20.0
     );
     let params = MeshParams::default();
+    let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
     for (name, c) in bench_contours() {
         println!();
         let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
@@ -274,12 +282,22 @@ pub fn run(args: &Args) -> Result<()> {
         );
         for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
             let sp = SeedParams { nx, ny };
-            let (t_mesh, res) = time_ms(r, || {
+            let (t_mesh, t_min, res) = time_ms_min(r, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
             });
             let m = res?;
+            worst_1026 = if nx == 54 {
+                worst_1026.max(t_mesh)
+            } else {
+                worst_1026
+            };
+            best_1026 = if nx == 54 {
+                best_1026.min(t_min)
+            } else {
+                best_1026
+            };
             let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
             println!(
                 "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
@@ -334,7 +352,7 @@ pub fn run(args: &Args) -> Result<()> {
         for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
             let sp = SeedParams { nx, ny };
             let reps = if nx == 54 { r } else { 1 };
-            let (t, res) = time_ms(reps, || {
+            let (t, tmin, res) = time_ms_min(reps, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
@@ -353,6 +371,8 @@ pub fn run(args: &Args) -> Result<()> {
             }
             if nx == 54 {
                 t1026 = t;
+                worst_1026 = worst_1026.max(t);
+                best_1026 = best_1026.min(tmin);
             }
         }
         println!(
@@ -369,6 +389,14 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     println!();
+    println!(
+        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour, fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| s.split_whitespace().next().map(String::from))
+            .unwrap_or_else(|| "?".into())
+    );
     println!(
         "mesh ms = edge seeding + Coons + Winslow smoothing with sliding sides + quality check"
     );

@@ -353,10 +353,10 @@ impl BSpline {
         (t, (s[0] - p[0]).hypot(s[1] - p[1]))
     }
 
-    /// Global closest point to `p`: coarse search over 2 samples per span,
+    /// Global closest point to `p`: coarse search over 1 sample per span,
     /// then [`BSpline::project_from`]. Returns `(t in [0,1), distance)`.
     pub fn closest(&self, p: [f64; 2]) -> (f64, f64) {
-        let k = 2 * self.coef.len();
+        let k = self.coef.len();
         let mut best = (0.0, f64::INFINITY);
         for i in 0..k {
             let t = i as f64 / k as f64;
