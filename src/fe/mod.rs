@@ -9,8 +9,10 @@
 //! * [`state`]: committed state and the per-increment contact output.
 
 pub mod assembly;
+pub mod calculix;
 pub mod contact;
 pub mod element;
+pub mod output;
 pub mod solver;
 pub mod state;
 pub mod steps;
