@@ -7,7 +7,7 @@ use crate::identify::{
 };
 use crate::io::{read_csv, OutDir};
 use crate::material::{prony_toml, MaterialFile, YeohParams};
-use crate::report::{Plot, Scale, Series, Style, PALETTE};
+use crate::report::{panels, Plot, Scale, Series, Style, PALETTE};
 use std::path::{Path, PathBuf};
 
 /// Read homogeneous test data: columns `mode,stretch,nominal_stress_mpa`
@@ -123,10 +123,7 @@ pub fn fit_yeoh_file(data: &Path, modes: &[Mode], out: &Path) -> Result<YeohFitO
     let toml = material.to_toml();
     let dir = OutDir::new(out)?;
     dir.write("yeoh.toml", &toml)?;
-    dir.write(
-        "yeoh_fit.svg",
-        yeoh_plot(&points, &fit, data).to_svg(720.0, 480.0),
-    )?;
+    dir.write("yeoh_fit.svg", yeoh_plot(&points, &fit, data))?;
     let target = dir.commit()?;
     Ok(YeohFitOutput {
         fit,
@@ -135,8 +132,14 @@ pub fn fit_yeoh_file(data: &Path, modes: &[Mode], out: &Path) -> Result<YeohFitO
     })
 }
 
-fn yeoh_plot(points: &[TestPoint], fit: &YeohFit, data: &Path) -> Plot {
-    let mut series = Vec::new();
+/// One panel per mode (Fig. 5 (a)-(c)): measured points and the fitted
+/// nominal stress.
+fn yeoh_plot(points: &[TestPoint], fit: &YeohFit, data: &Path) -> String {
+    let file = data
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut plots = Vec::new();
     for (i, st) in fit.per_mode.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()].to_string();
         let pts: Vec<(f64, f64)> = points
@@ -152,35 +155,44 @@ fn yeoh_plot(points: &[TestPoint], fit: &YeohFit, data: &Path) -> Plot {
                 (l, crate::identify::yeoh::nominal_stress(&fit.c, st.mode, l))
             })
             .collect();
-        series.push(Series {
-            label: format!("{} (exp.)", st.mode.name()),
-            points: pts,
-            style: Style::Markers,
-            color: color.clone(),
-        });
-        series.push(Series {
-            label: format!("{} (Yeoh fit, R² = {:.4})", st.mode.name(), st.r2),
-            points: curve,
-            style: Style::Line,
-            color,
+        plots.push(Plot {
+            title: format!(
+                "({}) {} of {file}",
+                (b'a' + i as u8) as char,
+                st.mode.name()
+            ),
+            x_label: "stretch λ1 [-]".into(),
+            y_label: "nominal stress [MPa]".into(),
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
+            series: vec![
+                Series {
+                    label: "exp. (long-term)".into(),
+                    points: pts,
+                    style: Style::Markers,
+                    color: color.clone(),
+                },
+                Series {
+                    label: format!(
+                        "Yeoh: C10 = {}, C20 = {}, C30 = {} MPa",
+                        sig(fit.c[0]),
+                        sig(fit.c[1]),
+                        sig(fit.c[2])
+                    ),
+                    points: curve,
+                    style: Style::Line,
+                    color: "#000000".into(),
+                },
+                Series {
+                    label: format!("R² = {:.4}, RMS = {:.4} MPa", st.r2, st.rms),
+                    points: vec![],
+                    style: Style::Markers,
+                    color: "#ffffff".into(),
+                },
+            ],
         });
     }
-    Plot {
-        title: format!(
-            "Yeoh long-term fit of {}: C10 = {}, C20 = {}, C30 = {} MPa",
-            data.file_name()
-                .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            sig(fit.c[0]),
-            sig(fit.c[1]),
-            sig(fit.c[2])
-        ),
-        x_label: "stretch λ1 [-]".into(),
-        y_label: "nominal stress [MPa]".into(),
-        x_scale: Scale::Linear,
-        y_scale: Scale::Linear,
-        series,
-    }
+    panels(&plots, 520.0, 420.0)
 }
 
 /// Outcome of [`fit_prony_file`].

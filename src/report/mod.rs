@@ -2,4 +2,4 @@
 
 pub mod plot;
 
-pub use plot::{Plot, Scale, Series, Style, PALETTE};
+pub use plot::{panels, Plot, Scale, Series, Style, PALETTE};

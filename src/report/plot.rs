@@ -346,6 +346,28 @@ impl Plot {
     }
 }
 
+/// Several plots side by side in one SVG document (like the panels (a),
+/// (b), (c) of Fig. 5), each `width` x `height`.
+pub fn panels(plots: &[Plot], width: f64, height: f64) -> String {
+    let total = width * plots.len().max(1) as f64;
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total}" height="{height}" viewBox="0 0 {total} {height}">"#
+    );
+    s.push('\n');
+    for (i, p) in plots.iter().enumerate() {
+        let inner = p.to_svg(width, height);
+        // Nested <svg> placed at its panel offset.
+        let inner = inner.replacen(
+            "<svg ",
+            &format!(r#"<svg x="{}" y="0" "#, width * i as f64),
+            1,
+        );
+        s.push_str(&inner);
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -371,6 +393,9 @@ mod tests {
         assert!(svg.contains(">1e-3<") && svg.contains(">1e6<"));
         // Two valid markers plus the legend marker; the x <= 0 point is skipped.
         assert_eq!(svg.matches("<circle").count(), 3);
+        let two = panels(&[p.clone(), p.clone()], 300.0, 200.0);
+        assert_eq!(two.matches("<svg").count(), 3);
+        assert!(two.contains(r#"<svg x="300" y="0""#));
         let ax = Axis::new(Scale::Log, [1e-3, 1e6].into_iter());
         assert!((ax.frac(1e-3) - 0.0).abs() < 1e-12 && (ax.frac(1e6) - 1.0).abs() < 1e-12);
         assert!((ax.frac(10f64.powf(1.5)) - 4.5 / 9.0).abs() < 1e-12);
