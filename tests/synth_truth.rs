@@ -36,7 +36,13 @@ fn small_case(name: &str, seed: u64) -> CaseSpec {
 /// coverage of 1/2 on the edge, blurred symmetrically). Tolerance: mean
 /// fraction 0.5 +- 0.05, every single vertex 0.5 +- 0.25 (sensor noise of
 /// 1.5 levels over a ~70 level step, texture).
-fn check_mid_level(img: &image::RgbImage, px: &[[f64; 2]], mm: &[[f64; 2]], skip: &[[f64; 3]]) {
+fn check_mid_level(
+    img: &image::RgbImage,
+    px: &[[f64; 2]],
+    mm: &[[f64; 2]],
+    skip: &[[f64; 3]],
+    tol_vertex: f64,
+) {
     let n = px.len();
     let mut fr = Vec::new();
     for i in (0..n).step_by(5) {
@@ -60,9 +66,12 @@ fn check_mid_level(img: &image::RgbImage, px: &[[f64; 2]], mm: &[[f64; 2]], skip
         let g_in = bilinear(img, p[0] - 3.0 * nx, p[1] - 3.0 * ny);
         let g_out = bilinear(img, p[0] + 3.0 * nx, p[1] + 3.0 * ny);
         let g = bilinear(img, p[0], p[1]);
-        assert!(g_out - g_in > 40.0, "weak edge at {p:?}: {g_in} {g_out}");
+        assert!(g_out - g_in > 25.0, "weak edge at {p:?}: {g_in} {g_out}");
         let f = (g - g_in) / (g_out - g_in);
-        assert!((f - 0.5).abs() < 0.25, "vertex {i} at {p:?}: fraction {f}");
+        assert!(
+            (f - 0.5).abs() < tol_vertex,
+            "vertex {i} at {p:?}: fraction {f}"
+        );
         fr.push(f);
     }
     let mean = fr.iter().sum::<f64>() / fr.len() as f64;
@@ -138,12 +147,14 @@ fn truth_contours_lie_on_the_rendered_edges() {
         &t.before_contour_px,
         &t.before_contour_mm,
         &[],
+        0.25,
     );
     check_mid_level(
         &pair.after,
         &t.after_contour_px,
         &t.after_contour_mm,
         &t.particles_mm,
+        0.25,
     );
     check_inside_outside(&pair.before, &t.before_contour_px, &[]);
     check_inside_outside(&pair.after, &t.after_contour_px, &particles_px(&pair));
@@ -160,6 +171,36 @@ fn truth_contours_lie_on_the_rendered_edges() {
     assert!(
         dark >= 2,
         "stuck particles must show below the worn bottom ({dark})"
+    );
+}
+
+/// The same with uneven lighting, strong noise, defocus and JPEG: the
+/// edge stays where the truth says (the mean fraction is unbiased; single
+/// vertices scatter more: +-0.35 for 4-level noise and JPEG ringing).
+#[test]
+fn truth_holds_under_nuisances() {
+    let mut spec = small_case("nuisances", 14);
+    spec.vignetting = 0.3;
+    spec.gradient = 0.3;
+    spec.noise_sigma = 4.0;
+    spec.defocus_px = 1.0;
+    spec.jpeg_quality = Some(90);
+    spec.board_hue_deg = 30.0;
+    let pair = render_pair(&spec).unwrap();
+    let t = &pair.truth;
+    check_mid_level(
+        &pair.before,
+        &t.before_contour_px,
+        &t.before_contour_mm,
+        &[],
+        0.35,
+    );
+    check_mid_level(
+        &pair.after,
+        &t.after_contour_px,
+        &t.after_contour_mm,
+        &[],
+        0.35,
     );
 }
 

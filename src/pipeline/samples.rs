@@ -57,12 +57,12 @@ pub fn test_toml(cond: &TestConditions, truth: &Truth) -> String {
     format!(
         "# Validation wear test (synthetic, rendered by `treadwear samples`; the\n\
          # ground truth of the photos is in truth.json next to this file).\n\
-         pressure_mpa = {:.2}            # mean contact pressure, N/mm^2\n\
-         velocity_mm_s = {:.1}          # sliding velocity on the abrasive track, mm/s\n\
-         runs = {}                       # abrasive passes in this test\n\
+         pressure_mpa = {:.2}            # mean contact pressure, N/mm^2 (> 0; grid 0.4..1.6)\n\
+         velocity_mm_s = {:.1}          # sliding velocity on the abrasive track, mm/s (> 0; grid 10..3000)\n\
+         runs = {}                       # abrasive passes in this test (>= 1)\n\
          \n\
          [photo]                         # optional hints; the program should not need them\n\
-         block_length_mm = {:.4}       # measured block length used to scale pixels to mm\n\
+         block_length_mm = {:.4}       # measured block length used to scale pixels to mm (> 0)\n\
          # top_y_px = [{:.1}, {:.1}]   # top surface row in before/after (glue hides it)\n",
         cond.pressure_mpa, cond.velocity_mm_s, cond.runs, truth.length_mm, t[0], t[1]
     )

@@ -242,16 +242,16 @@ pub fn campaign_toml(c: &CampaignSpec) -> String {
          # data, written by `treadwear samples --campaign {name} --seed {seed}`).\n\
          \n\
          [block]\n\
-         length_mm = {:.3}             # block length along the sliding direction, mm\n\
-         width_mm = {:.3}              # block width (depth into the side photo), mm\n\
-         height_mm = {:.3}             # initial block height, mm\n\
-         density_g_per_mm3 = {:e}  # rubber density, g/mm^3\n\
+         length_mm = {:.3}             # block length along the sliding direction, mm (> 0)\n\
+         width_mm = {:.3}              # block width (depth into the side photo), mm (> 0)\n\
+         height_mm = {:.3}             # initial block height, mm (> 0; <= 10-12 to limit distortion)\n\
+         density_g_per_mm3 = {:e}  # rubber density, g/mm^3 (~1e-3)\n\
          \n\
          [rig]\n\
-         abrasive_track_mm = {:.1}      # abrasive (sand paper) distance per run, mm\n\
-         acceleration_mm_s2 = {:.1}   # acceleration on the aluminium run-up, mm/s^2 (5 g)\n\
-         mu_aluminium = {}             # mean friction on the aluminium run-up sheet, -\n\
-         aluminium_track_mm = {:.1}     # run-up length on aluminium before the abrasive track, mm\n\
+         abrasive_track_mm = {:.1}      # abrasive (sand paper) distance per run, mm (> 0)\n\
+         acceleration_mm_s2 = {:.1}   # acceleration on the aluminium run-up, mm/s^2 (> 0; 5 g)\n\
+         mu_aluminium = {}             # mean friction on the aluminium run-up sheet, - (0..1)\n\
+         aluminium_track_mm = {:.1}     # optional: run-up length on aluminium before the abrasive track, mm (>= 0)\n\
          \n\
          [material]\n\
          file = \"material.toml\"         # Yeoh + generalized Maxwell parameters (path relative to this folder)\n",
