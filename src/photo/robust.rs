@@ -76,7 +76,12 @@
 //!    and board texture move it by (their slope) / (curvature of the edge
 //!    derivative), about 0.1 px for a 4 % texture next to the edge. The
 //!    offsets along the normals are smoothed with a Gaussian of
-//!    `offset_smoothing_px` along the contour (noise).
+//!    `offset_smoothing_px` along the contour (noise). Where a dark shadow
+//!    makes the board next to the edge as dark as the rubber, the edge is a
+//!    kink rather than a step; there a least-squares step + ramp model
+//!    (`StepRampModel`) places it. Known limit: a shadow as dark as the
+//!    rubber over a mm or more lets the region reach past the model's
+//!    window, and the bottom then lies in the shadow (see the benchmark).
 //!    Fixes: the 0.9-level bias of the paper chain, pixel staircase, noise.
 
 use super::draw;
@@ -98,6 +103,9 @@ pub struct RobustParams {
     /// Standard deviation of the smoothing before thresholding and edge
     /// placement, px.
     pub edge_sigma_px: f32,
+    /// Region threshold as a fraction of the way from the local block level
+    /// to the local background level (0.5 = isodata mid-level).
+    pub region_level: f64,
     /// Half-width of the first (coarse) edge search along the normal, px.
     pub edge_search_px: f64,
     /// Half-width of the flat opening that removes bottom particles, as a
@@ -116,6 +124,7 @@ impl Default for RobustParams {
             coarse_max_side: 640,
             window_frac: 0.35,
             edge_sigma_px: 1.0,
+            region_level: 0.5,
             edge_search_px: 5.0,
             particle_radius_frac: 1.0 / 30.0,
             particle_min_height_px: 2.0,
@@ -512,12 +521,12 @@ pub fn detect_block(
     })
 }
 
-/// Local two-class threshold field (step 2): starting from the scalar
+/// Local two-class model (step 2): starting from the scalar
 /// `initial`, `iterations` times: split the pixels at the current field, take
 /// the dark-class and bright-class means over the `(2 radius + 1)^2` window
 /// (integral images) and set the field to their mid-level where both classes
 /// hold at least 10 % of the window; elsewhere the field keeps its value.
-pub fn local_threshold(gray: &GrayF32, initial: f32, radius: u32, iterations: u32) -> GrayF32 {
+pub fn local_two_class(gray: &GrayF32, initial: f32, radius: u32, iterations: u32) -> LocalClasses {
     let (w, h) = gray.dimensions();
     let (wu, hu) = (w as usize, h as usize);
     let v = gray.as_raw();
@@ -528,6 +537,8 @@ pub fn local_threshold(gray: &GrayF32, initial: f32, radius: u32, iterations: u3
     let mut sa = vec![0f64; stride * (hu + 1)];
     let mut na = vec![0f64; stride * (hu + 1)];
     let rad = radius as usize;
+    let mut dark = vec![f32::NAN; wu * hu];
+    let mut bright = vec![f32::NAN; wu * hu];
     for _ in 0..iterations {
         for r in 0..hu {
             let (mut rsd, mut rnd, mut rsa, mut rna) = (0f64, 0f64, 0f64, 0f64);
@@ -562,12 +573,36 @@ pub fn local_threshold(gray: &GrayF32, initial: f32, radius: u32, iterations: u3
                     let md = rect(&sd, c0, r0, c1, r1) / n_d;
                     let ma = rect(&sa, c0, r0, c1, r1) / n_a;
                     next[r * wu + c] = (0.5 * (md + ma)) as f32;
+                    dark[r * wu + c] = md as f32;
+                    bright[r * wu + c] = ma as f32;
                 }
             }
         }
         t = next;
     }
-    GrayF32::from_raw(w, h, t).expect("size matches")
+    let img = |v: Vec<f32>| GrayF32::from_raw(w, h, v).expect("size matches");
+    LocalClasses {
+        threshold: img(t),
+        dark: img(dark),
+        bright: img(bright),
+    }
+}
+
+/// The local two-class model of [`local_two_class`].
+#[derive(Debug, Clone)]
+pub struct LocalClasses {
+    /// Mid-level between the local class means (the isodata threshold).
+    pub threshold: GrayF32,
+    /// Local dark-class (block) mean; NaN where a class is too small.
+    pub dark: GrayF32,
+    /// Local bright-class (background) mean; NaN where a class is too small.
+    pub bright: GrayF32,
+}
+
+/// Local two-class threshold field (step 2): the isodata mid-level of
+/// [`local_two_class`].
+pub fn local_threshold(gray: &GrayF32, initial: f32, radius: u32, iterations: u32) -> GrayF32 {
+    local_two_class(gray, initial, radius, iterations).threshold
 }
 
 /// Standard normal cdf (Abramowitz-Stegun 7.1.26, |error| < 1.5e-7).
@@ -963,6 +998,116 @@ fn grid_edge(img: &GrayF32, p: [f64; 2], n: [f64; 2]) -> Option<[f64; 2]> {
     })
 }
 
+/// Least-squares edge model for profiles without a clear step: a dark
+/// shadow next to the contact edge can make the board there as dark as the
+/// rubber, so the edge is only a kink (flat rubber, then a rising shadow).
+/// Along the normal the profile is fitted by
+/// `I(t) = a + d (t - t0) + b Phi((t - t0)/s) + m s rho((t - t0)/s)`,
+/// `rho(z) = z Phi(z) + phi(z)` (a blurred step plus a blurred ramp that both
+/// start at the edge `t0`, over a linear trend), linear in `a, d, b, m` for
+/// fixed `t0` and `s`; `t0` is scanned on a 0.25 px grid and refined by a
+/// parabola through the residuals. The normal matrices depend only on `t0`,
+/// so they are inverted once for all contour points.
+struct StepRampModel {
+    s: f64,
+    ts: Vec<f64>,
+    cands: Vec<f64>,
+    basis: Vec<Vec<[f64; 4]>>,
+    ainv: Vec<nalgebra::Matrix4<f64>>,
+    dc: f64,
+}
+
+impl StepRampModel {
+    /// Samples at `k dt` for `|k dt| <= half`, edge candidates every `dc`
+    /// within `+-reach`.
+    fn new(s: f64, half: f64, dt: f64, reach: f64, dc: f64) -> Self {
+        let nt = (half / dt).round() as i64;
+        let nc = (reach / dc).round() as i64;
+        let ts: Vec<f64> = (-nt..=nt).map(|j| j as f64 * dt).collect();
+        let cands: Vec<f64> = (-nc..=nc).map(|k| k as f64 * dc).collect();
+        let inv_sqrt_2pi = 1.0 / (2.0 * std::f64::consts::PI).sqrt();
+        let mut basis = Vec::with_capacity(cands.len());
+        let mut ainv = Vec::with_capacity(cands.len());
+        for &t0 in &cands {
+            let f: Vec<[f64; 4]> = ts
+                .iter()
+                .map(|&t| {
+                    let z = (t - t0) / s;
+                    let ph = phi(z);
+                    let rho = z * ph + inv_sqrt_2pi * (-0.5 * z * z).exp();
+                    [1.0, t - t0, ph, s * rho]
+                })
+                .collect();
+            let mut a = nalgebra::Matrix4::<f64>::zeros();
+            for row in &f {
+                for i in 0..4 {
+                    for j in 0..4 {
+                        a[(i, j)] += row[i] * row[j];
+                    }
+                }
+            }
+            for i in 0..4 {
+                a[(i, i)] += 1e-9;
+            }
+            ainv.push(a.try_inverse().unwrap_or_else(nalgebra::Matrix4::zeros));
+            basis.push(f);
+        }
+        StepRampModel {
+            s,
+            ts,
+            cands,
+            basis,
+            ainv,
+            dc,
+        }
+    }
+
+    /// Fit along `p + t n`: returns `(t0, step b, ramp slope m)`.
+    fn fit(&self, img: &GrayF32, p: [f64; 2], n: [f64; 2]) -> Option<(f64, f64, f64)> {
+        let y: Vec<f64> = self
+            .ts
+            .iter()
+            .map(|&t| sample(img, p[0] + t * n[0], p[1] + t * n[1]))
+            .collect();
+        let yy: f64 = y.iter().map(|v| v * v).sum();
+        let mut sse = Vec::with_capacity(self.cands.len());
+        let mut coefs = Vec::with_capacity(self.cands.len());
+        for (f, ai) in self.basis.iter().zip(&self.ainv) {
+            let mut bv = nalgebra::Vector4::<f64>::zeros();
+            for (row, &v) in f.iter().zip(&y) {
+                for i in 0..4 {
+                    bv[i] += row[i] * v;
+                }
+            }
+            let c = ai * bv;
+            sse.push(yy - c.dot(&bv));
+            coefs.push(c);
+        }
+        let (mut k, mut best) = (0usize, f64::INFINITY);
+        for (i, &v) in sse.iter().enumerate() {
+            if v < best {
+                best = v;
+                k = i;
+            }
+        }
+        if k == 0 || k == sse.len() - 1 {
+            return None;
+        }
+        let c = coefs[k];
+        if c[2] + 5.0 * self.s * c[3] <= 0.0 {
+            return None;
+        }
+        let (ym, y0, yp) = (sse[k - 1], sse[k], sse[k + 1]);
+        let den = ym - 2.0 * y0 + yp;
+        let delta = if den > 0.0 {
+            (0.5 * (ym - yp) / den).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        Some((self.cands[k] + self.dc * delta, c[2], c[3]))
+    }
+}
+
 /// Circular Gaussian smoothing of a closed polyline's vertices.
 fn smooth_closed(pts: &[[f64; 2]], sigma: f64) -> Vec<[f64; 2]> {
     let n = pts.len();
@@ -1024,6 +1169,7 @@ pub fn refine_edges(
     base: &[[f64; 2]],
     search_px: f64,
     offset_smoothing: f64,
+    model_sigma: f64,
     occluded: &dyn Fn([f64; 2], [f64; 2]) -> bool,
 ) -> (Vec<[f64; 2]>, Vec<bool>) {
     let n = base.len();
@@ -1037,11 +1183,34 @@ pub fn refine_edges(
             [-tr / l, tc / l]
         })
         .collect();
+    // Kink edges (shadow as dark as the rubber at the edge): the step+ramp
+    // model decides where the ramp dominates the step over two blur widths.
+    // A wide fit (+-16 px window, 1 px samples) finds the kink even when the
+    // region reaches well into the shadow; a narrow one (+-6 px) places it.
+    let wide = StepRampModel::new(model_sigma, 16.0, 1.0, 12.0, 0.5);
+    let narrow = StepRampModel::new(model_sigma, 6.0, 0.5, 2.0, 0.25);
+    let mut kink = vec![f64::NAN; n];
+    let mut fitted = vec![f64::NAN; n];
+    for i in 0..n {
+        if occluded(base[i], normals[i]) {
+            continue;
+        }
+        let nr = normals[i];
+        if let Some((tw, _, _)) = wide.fit(smoothed, base[i], nr) {
+            let q = [base[i][0] + tw * nr[0], base[i][1] + tw * nr[1]];
+            if let Some((t0, b, m)) = narrow.fit(smoothed, q, nr) {
+                fitted[i] = tw + t0;
+                if m > 0.0 && b < 5.0 * narrow.s * m {
+                    kink[i] = tw + t0;
+                }
+            }
+        }
+    }
     // Pass 1: strongest dark-to-bright derivative in +-search.
     let mut t1 = vec![f64::NAN; n];
     let mut strength = vec![0.0; n];
     for i in 0..n {
-        if occluded(base[i], normals[i]) {
+        if occluded(base[i], normals[i]) || !kink[i].is_nan() {
             continue;
         }
         if let Some((t, d, edge)) =
@@ -1053,7 +1222,12 @@ pub fn refine_edges(
             }
         }
     }
-    let mut st: Vec<f64> = strength.iter().cloned().filter(|&s| s > 0.0).collect();
+    // Median edge strength away from the top edge (the bright glue above
+    // the top would dominate it).
+    let mut st: Vec<f64> = (0..n)
+        .filter(|&i| strength[i] > 0.0 && normals[i][1] > -0.7)
+        .map(|i| strength[i])
+        .collect();
     st.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let med_strength = if st.is_empty() { 0.0 } else { st[st.len() / 2] };
     for i in 0..n {
@@ -1089,6 +1263,13 @@ pub fn refine_edges(
         let p1 = [base[i][0] + tm[i] * nr[0], base[i][1] + tm[i] * nr[1]];
         if let Some(v) = grid_edge(smoothed, p1, nr) {
             d2[i] = (v[0] - base[i][0]) * nr[0] + (v[1] - base[i][1]) * nr[1];
+        }
+    }
+    for i in 0..n {
+        // Kink-dominated profiles, and those without a usable gradient peak
+        // (a weak step on a shadow ramp), take the model's edge.
+        if !kink[i].is_nan() || d2[i].is_nan() {
+            d2[i] = fitted[i];
         }
     }
     // Smooth the offsets along the contour over measured neighbours.
@@ -1296,7 +1477,22 @@ pub(crate) fn contour_robust(
     let sub = GrayF32::from_fn((cx1 - cx0 + 1) as u32, (cy1 - cy0 + 1) as u32, |c, r| {
         *det.coarse.get_pixel(c + cx0 as u32, r + cy0 as u32)
     });
-    let tfield = local_threshold(&sub, det.threshold, radius as u32, 3);
+    let classes = local_two_class(&sub, det.threshold, radius as u32, 3);
+    // Region threshold: a fraction `region_level` of the way from the local
+    // block level to the local background level (default 0.5, the isodata
+    // mid-level); the sub-pixel edge is placed later from the gradient.
+    let frac = rp.region_level as f32;
+    let tfield = GrayF32::from_fn(sub.width(), sub.height(), |c, r| {
+        let (d, b) = (
+            classes.dark.get_pixel(c, r)[0],
+            classes.bright.get_pixel(c, r)[0],
+        );
+        if d.is_finite() && b.is_finite() && b > d {
+            image::Luma([d + frac * (b - d)])
+        } else {
+            *classes.threshold.get_pixel(c, r)
+        }
+    });
     let (tw, th) = (tfield.width() as i64, tfield.height() as i64);
     let tv = tfield.as_raw();
     let tat = |x: f64, y: f64| -> f32 {
@@ -1466,6 +1662,9 @@ pub(crate) fn contour_robust(
         &base,
         rp.edge_search_px,
         rp.offset_smoothing_px,
+        // Blur of a sharp edge after the smoothing: smoothing, a 0.5 px lens
+        // blur and the pixel box (1/12 px^2).
+        ((rp.edge_sigma_px as f64).powi(2) + 0.25 + 1.0 / 12.0).sqrt(),
         &occluded,
     );
     let n = base.len();
@@ -1784,7 +1983,7 @@ mod tests {
                 [cx + (rad + 1.2) * t.cos(), cy - (rad + 1.2) * t.sin()]
             })
             .collect();
-        let (pts, measured) = refine_edges(&sm, &base, 5.0, 1.5, &|_, _| false);
+        let (pts, measured) = refine_edges(&sm, &base, 5.0, 1.5, 1.2, &|_, _| false);
         assert!(measured.iter().all(|&m| m));
         let errs: Vec<f64> = pts
             .iter()
