@@ -529,6 +529,15 @@ pub fn photos_command(
         length_mm: t.length_mm,
     };
     let r = measure_pair(&before, &after, &pp)?;
+    let mut notes = t.notes.clone();
+    let w = &r.wear;
+    if w.area_mm2 <= 0.0 || w.added_area_mm2 > 0.05 * w.area_mm2.abs() {
+        notes.push(format!(
+            "the after contour lies below the before bottom over {:.3} mm^2 (signed worn area {:.3} mm^2): \
+             stuck material or a shadow in the after contour, or a wrong pair; check overlay.png",
+            w.added_area_mm2, w.area_mm2
+        ));
+    }
     let o = OutDir::new(out)?;
     o.write("before_contour.csv", contour_csv(&r.before_mm))?;
     o.write("after_contour.csv", contour_csv(&r.after_mm))?;
@@ -577,7 +586,7 @@ pub fn photos_command(
             .filter(|w| *w > 0.0)
             .map(|w| 100.0 * (r.wear.mass_loss_mg - w) / w),
         timing: r.timing,
-        notes: t.notes.clone(),
+        notes,
     };
     o.write_json("photos.json", &json)?;
     o.commit()?;

@@ -496,3 +496,34 @@ pub fn match_image(
     }
     img
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degenerate_transforms_are_errors_naming_the_inliers() {
+        let p = AlignParams::default();
+        let spread: Vec<[f64; 2]> = (0..40)
+            .map(|k| [(k % 8) as f64 * 100.0, (k / 8) as f64 * 100.0])
+            .collect();
+        let ok = Affine2::similarity(1.01, 0.02, 3.0, 4.0);
+        assert!(check_transform(&ok, &spread, (1000, 800), &p).is_ok());
+        let big = Affine2::similarity(3.0, 0.0, 0.0, 0.0);
+        let e = check_transform(&big, &spread, (1000, 800), &p).unwrap_err();
+        assert!(
+            matches!(e, AlignError::Degenerate { inliers: 40, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().contains("40 inliers"), "{e}");
+        let mirror = Affine2 {
+            m: [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        };
+        assert!(check_transform(&mirror, &spread, (1000, 800), &p).is_err());
+        let clustered: Vec<[f64; 2]> = (0..40)
+            .map(|k| [500.0 + (k % 3) as f64, 400.0 + (k % 5) as f64])
+            .collect();
+        let e = check_transform(&ok, &clustered, (1000, 800), &p).unwrap_err();
+        assert!(e.to_string().contains("clustered"), "{e}");
+    }
+}
