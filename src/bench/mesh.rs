@@ -151,7 +151,13 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn time_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+fn time_ms<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, T) {
+    let (med, _, r) = time_ms_min(repeats, f);
+    (med, r)
+}
+
+/// Median and minimum wall time (ms) of `repeats` runs, and the last result.
+fn time_ms_min<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
     let mut t = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
@@ -160,7 +166,8 @@ fn time_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
         t.push(s.elapsed().as_secs_f64() * 1e3);
         last = Some(r);
     }
-    (median(t), last.expect("at least one run"))
+    let min = t.iter().copied().fold(f64::INFINITY, f64::min);
+    (median(t), min, last.expect("at least one run"))
 }
 
 /// The contour cases of the benchmark: (name, contour).
@@ -196,6 +203,32 @@ pub fn bench_contours() -> Vec<(String, Contour)> {
     v
 }
 
+/// Ground-truth contours of the generated photo cases (before = pre-conditioned,
+/// after = worn; dense noise-free CCW polylines, mm): (name, contour, exact area).
+pub fn synth_contours() -> Result<Vec<(String, Contour, f64)>> {
+    let mut v = Vec::new();
+    for case in crate::synth::bench_cases() {
+        let sh = crate::synth::shape::block_shapes(&crate::synth::shape::ShapeParams {
+            length_mm: case.block_length_mm,
+            height_mm: case.block_height_mm,
+            wear_depth_mm: case.wear_depth_mm,
+            particles: 0,
+            seed: case.seed,
+        })?;
+        v.push((
+            format!("{} before", case.name),
+            Contour::new(sh.before_poly.clone()),
+            sh.before_area,
+        ));
+        v.push((
+            format!("{} after", case.name),
+            Contour::new(sh.after_poly.clone()),
+            sh.after_area,
+        ));
+    }
+    Ok(v)
+}
+
 /// Run the benchmark.
 pub fn run(args: &Args) -> Result<()> {
     let r = args.repeats.max(1);
@@ -215,6 +248,7 @@ pub fn run(args: &Args) -> Result<()> {
         30.0 * 11.245 * 20.0
     );
     let params = MeshParams::default();
+    let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
     for (name, c) in bench_contours() {
         println!();
         let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
@@ -248,12 +282,22 @@ pub fn run(args: &Args) -> Result<()> {
         );
         for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
             let sp = SeedParams { nx, ny };
-            let (t_mesh, res) = time_ms(r, || {
+            let (t_mesh, t_min, res) = time_ms_min(r, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
             });
             let m = res?;
+            worst_1026 = if nx == 54 {
+                worst_1026.max(t_mesh)
+            } else {
+                worst_1026
+            };
+            best_1026 = if nx == 54 {
+                best_1026.min(t_min)
+            } else {
+                best_1026
+            };
             let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
             println!(
                 "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
@@ -283,6 +327,76 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     println!();
+    println!("generated photo cases, ground-truth contours (noise-free, dense)");
+    println!(
+        "  {:<22} {:>6} {:>7} {:>8} | {:>6} {:>9} | {:>6} {:>9} | {:>6} {:>9} {:>7} | {:>9}",
+        "case",
+        "points",
+        "fit ms",
+        "max dev",
+        "SJ 225",
+        "area 225",
+        "SJ 256",
+        "area 256",
+        "SJ1026",
+        "area 1026",
+        "ms 1026",
+        "bnd dev"
+    );
+    for (name, c, _exact) in synth_contours()? {
+        let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(&c, &params.smoothing));
+        let fit = fit?;
+        let mut row = Vec::new();
+        let mut t1026 = 0.0;
+        let mut bnd: f64 = 0.0;
+        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
+            let sp = SeedParams { nx, ny };
+            let reps = if nx == 54 { r } else { 1 };
+            let (t, tmin, res) = time_ms_min(reps, || {
+                let seed = seed_edges(&fit.spline, &sp)?;
+                let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+                Ok::<_, crate::Error>(m)
+            });
+            match res {
+                Ok(m) => {
+                    let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                    bnd = bnd.max(b.max_node_dev_mm);
+                    row.push(format!(
+                        "{:>6.3} {:>+8.4}%",
+                        m.quality.min_scaled_jacobian,
+                        100.0 * b.area_rel_error
+                    ));
+                }
+                Err(e) => row.push(format!("FAILED: {e}")),
+            }
+            if nx == 54 {
+                t1026 = t;
+                worst_1026 = worst_1026.max(t);
+                best_1026 = best_1026.min(tmin);
+            }
+        }
+        println!(
+            "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
+            name,
+            c.points.len(),
+            t_fit,
+            fit.max_dev_mm,
+            row[0],
+            row[1],
+            row[2],
+            t1026,
+            bnd
+        );
+    }
+    println!();
+    println!(
+        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour, fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| s.split_whitespace().next().map(String::from))
+            .unwrap_or_else(|| "?".into())
+    );
     println!(
         "mesh ms = edge seeding + Coons + Winslow smoothing with sliding sides + quality check"
     );
