@@ -620,6 +620,43 @@ fn search_lambda(
     Ok((best.0, best.1, best_lg))
 }
 
+/// Split every segment longer than twice the median segment length into
+/// pieces of about the median length. A photo contour closes along the top
+/// surface with one long straight segment (the glued face is a pixel row, not
+/// traced point by point); without points there the periodic fit, with one
+/// knot span per `points_per_knot` points, would have long unsupported spans
+/// that bulge under the second-difference penalty.
+fn densify(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let m = pts.len();
+    if m < 3 {
+        return pts.to_vec();
+    }
+    let len = |i: usize| {
+        let (p, q) = (pts[i], pts[(i + 1) % m]);
+        ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt()
+    };
+    let mut lens: Vec<f64> = (0..m).map(len).collect();
+    let seg: Vec<f64> = lens.clone();
+    lens.sort_by(f64::total_cmp);
+    let median = lens[m / 2];
+    if !(median > 0.0) {
+        return pts.to_vec();
+    }
+    let mut out = Vec::with_capacity(m);
+    for i in 0..m {
+        let (p, q) = (pts[i], pts[(i + 1) % m]);
+        out.push(p);
+        if seg[i] > 2.0 * median {
+            let k = (seg[i] / median).round() as usize;
+            for j in 1..k {
+                let a = j as f64 / k as f64;
+                out.push([p[0] + a * (q[0] - p[0]), p[1] + a * (q[1] - p[1])]);
+            }
+        }
+    }
+    out
+}
+
 /// Fit the smoothing spline to a closed contour (see the module doc).
 /// Errors: invalid or too small contour, self-intersection, bad parameters.
 pub fn fit_smoothing_spline(
@@ -645,7 +682,7 @@ pub fn fit_smoothing_spline(
             });
         }
     }
-    let c = Contour::new(contour.deduplicated().points);
+    let c = Contour::new(densify(&contour.deduplicated().points));
     let pts = &c.points;
     let m = pts.len();
     let t = chord_length_params(pts);
@@ -712,6 +749,38 @@ mod tests {
                 })
                 .collect(),
         )
+    }
+
+    /// A block outline traced densely on three sides and closed along the top
+    /// by a single 30 mm segment (as a photo contour is): the fitted region
+    /// must stay the block: area within 0.1 %, top within 0.05 mm of y = 0
+    /// (the cubic overshoots the sharp 90 degree corners by ~0.02 mm; without
+    /// densifying, the unsupported top span bulged by several mm).
+    #[test]
+    fn sparse_straight_side_does_not_bulge() {
+        let (l, h, d) = (30.0, 11.0, 0.025);
+        let mut pts = vec![[0.0, 0.0]];
+        let n_side = (h / d) as usize;
+        let n_bot = (l / d) as usize;
+        for k in 1..=n_side {
+            pts.push([0.0, -(k as f64) * d]);
+        }
+        for k in 1..=n_bot {
+            pts.push([k as f64 * d, -h]);
+        }
+        for k in 1..n_side {
+            pts.push([l, -h + k as f64 * d]);
+        }
+        pts.push([l, 0.0]);
+        let fit = fit_smoothing_spline(&Contour::new(pts), &SmoothingParams::default()).unwrap();
+        let area = fit.spline.signed_area().abs();
+        assert!((area - l * h).abs() / (l * h) < 1e-3, "area {area}");
+        let b = fit.spline.bbox();
+        assert!(
+            b[3].abs() < 0.05,
+            "top of the fitted region at y = {}",
+            b[3]
+        );
     }
 
     #[test]
