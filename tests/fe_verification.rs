@@ -257,3 +257,31 @@ fn fbar_removes_volumetric_locking_of_glued_block_compression() {
         assert!(e_fb2 < e_fb);
     }
 }
+
+/// Mesh refinement of the frictionless compression of the glued block (long-term
+/// Yeoh of the paper, p = 0.8 MPa): meshes 6x2, 12x4, 24x8, 48x16 (h halved each
+/// time). Observed order of convergence of the centre compression from
+/// successive differences, q = log2(|u_h − u_h/2| / |u_h/2 − u_h/4|). Q4 gives
+/// q = 2 for smooth solutions; the glued top corners are singular, so a lower
+/// but positive, stable order is expected. Measured: q ≈ 0.82 and 0.85.
+/// Asserted: q > 0.7 for both pairs and the two orders agree within 0.2
+/// (the asymptotic range is reached).
+#[test]
+fn compression_displacement_converges_under_mesh_refinement() {
+    use treadwear::material::Yeoh;
+    use treadwear::pipeline::simulate::fe_compression;
+    let yeoh = Yeoh::paper();
+    let u: Vec<f64> = [(6, 2), (12, 4), (24, 8), (48, 16)]
+        .iter()
+        .map(|&(nx, ny)| {
+            let mesh = QuadMesh::rectangle(30.0, 11.245, nx, ny);
+            let (sim, _) = fe_compression(&mesh, &yeoh, 0.8).unwrap();
+            sim.steps[1].compression_mm
+        })
+        .collect();
+    let d: Vec<f64> = u.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+    let q: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("compression 6x2..48x16: {u:?} mm; differences {d:?}; observed orders {q:?}");
+    assert!(q.iter().all(|&o| o > 0.7), "orders {q:?}");
+    assert!((q[0] - q[1]).abs() < 0.2, "orders {q:?}");
+}

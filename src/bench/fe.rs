@@ -1,12 +1,253 @@
-//! `treadwear bench fe`.
+//! `treadwear bench fe`: wall time and Newton iterations of the five-step run
+//! (p = 1.2 MPa, v = 100 mm/s) and of the frictionless compression alone on
+//! the 225-element unworn block and on 256- and 1026-element pre-conditioned
+//! blocks, CalculiX's wall time on the same compression, peak memory; with
+//! `--grid`, the 20 (p, v) conditions of the paper on the 256-element mesh
+//! with the steady-sliding check F_T/F_N = μ_sp ± 1 % over the last 10 % of
+//! the abrasive track.
+//!
+//! The pre-conditioned meshes are meshed (`mesh::mesh_contour`) from the
+//! analytic pre-conditioned outline of `synth::shape` (30 x 11.245 mm, seed 1).
 
 use crate::error::{Error, Result};
+use crate::fe::{Model, Params, Solver, TestProgram};
+use crate::geometry::Contour;
+use crate::material::{Viscoelastic, Yeoh};
+use crate::mesh::{mesh_contour, MeshParams, QuadMesh};
+use std::path::PathBuf;
 
 /// Arguments of `treadwear bench fe`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Also run the 20-condition (p, v) grid on the 256-element mesh.
+    #[arg(long)]
+    pub grid: bool,
+    /// Campaign whose friction.csv gives μ_sp(p, v) (else μ_sp = 1.0).
+    #[arg(long, default_value = "samples/lab-a")]
+    pub campaign: PathBuf,
+    /// Skip the CalculiX timing.
+    #[arg(long)]
+    pub no_ccx: bool,
+    /// Skip the 1026-element mesh.
+    #[arg(long)]
+    pub quick: bool,
+}
+
+/// A structured mesh of the pre-conditioned block outline with `nx` x `ny` elements.
+pub fn preconditioned_mesh(nx: usize, ny: usize) -> Result<QuadMesh> {
+    let shapes = crate::synth::shape::block_shapes(&crate::synth::shape::ShapeParams {
+        length_mm: 30.0,
+        height_mm: 11.245,
+        wear_depth_mm: 0.0,
+        particles: 0,
+        seed: 1,
+    })?;
+    let mut params = MeshParams::default();
+    params.seed.nx = nx;
+    params.seed.ny = ny;
+    Ok(mesh_contour(&Contour::new(shapes.before_poly), &params)?.mesh)
+}
+
+/// One five-step run: (completed, wall s, increments, Newton, steady error, error text).
+pub struct RunFigures {
+    pub completed: bool,
+    pub wall_s: f64,
+    pub increments: usize,
+    pub newton: usize,
+    /// max |F_T/F_N − μ_sp|/μ_sp over the last 10 % of the track.
+    pub steady_error: f64,
+    pub failure: Option<String>,
+}
+
+/// Run the five steps on `mesh` at (p, v) with μ_sp.
+pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> Result<RunFigures> {
+    let mat = Viscoelastic::paper();
+    let model = Model::block(mesh, &mat)?;
+    let program = TestProgram {
+        pressure_mpa: p,
+        velocity_mm_s: v,
+        area_mm: model.top_length(),
+        lift_mm: 1.0,
+        contact_dt_s: 1e-2,
+        loading_dt_s: 1.0,
+        acceleration_mm_s2: 49050.0,
+        mu_alu,
+        mu_sp,
+        aluminium_track_mm: 100.0,
+        abrasive_track_mm: 200.0,
+        mu_transition_mm: 1.0,
+    };
+    let solver = Solver::new(
+        &model,
+        Params {
+            keep_frames: false,
+            ..Params::default()
+        },
+    )?;
+    let t0 = std::time::Instant::now();
+    let sim = solver.run(&program.steps(), solver.initial_state(), &mut |_, _| {});
+    let wall_s = t0.elapsed().as_secs_f64();
+    let t_end = sim.state.time_s;
+    let t_sp = 200.0 / v;
+    let last_step = sim.history.step_names.len() - 1;
+    let steady_error = sim
+        .history
+        .increments
+        .iter()
+        .filter(|i| i.step == last_step && i.time_s >= t_end - 0.1 * t_sp - 1e-12)
+        .map(|i| (i.effective_mu - mu_sp).abs() / mu_sp)
+        .fold(0.0, f64::max);
+    Ok(RunFigures {
+        completed: sim.failure.is_none(),
+        wall_s,
+        increments: sim.steps.iter().map(|s| s.increments).sum(),
+        newton: sim.steps.iter().map(|s| s.newton_iterations).sum(),
+        steady_error,
+        failure: sim.failure.map(|e| e.to_string()),
+    })
+}
 
 /// Run the benchmark.
-pub fn run(_args: &Args) -> Result<()> {
-    Err(Error::stage("bench fe", "not built yet"))
+pub fn run(args: &Args) -> Result<()> {
+    let campaign = crate::config::Campaign::read(&args.campaign).ok();
+    let mu_at = |p: f64, v: f64| -> Result<f64> {
+        match &campaign {
+            Some(c) => Ok(c.friction.mu_sp(p, v)?.mu),
+            None => Ok(1.0),
+        }
+    };
+    let mu_alu = campaign
+        .as_ref()
+        .map(|c| c.rig.mu_aluminium)
+        .unwrap_or(0.35);
+    println!(
+        "treadwear bench fe (μ_sp from {}; release build, one thread)",
+        if campaign.is_some() {
+            args.campaign.display().to_string()
+        } else {
+            "default 1.0".into()
+        }
+    );
+    let mut meshes: Vec<(String, QuadMesh, QuadMesh)> = vec![(
+        "unworn rectangle 25x9".into(),
+        QuadMesh::rectangle(30.0, 11.245, 25, 9),
+        QuadMesh::rectangle(30.0, 11.245, 25, 9),
+    )];
+    meshes.push((
+        "pre-conditioned 32x8".into(),
+        preconditioned_mesh(32, 8)?,
+        QuadMesh::rectangle(30.0, 11.245, 32, 8),
+    ));
+    if !args.quick {
+        meshes.push((
+            "pre-conditioned 54x19".into(),
+            preconditioned_mesh(54, 19)?,
+            QuadMesh::rectangle(30.0, 11.245, 54, 19),
+        ));
+    }
+    let ccx = !args.no_ccx && crate::pipeline::simulate::ccx_available();
+    println!(
+        "{:<24} {:>5} | {:>9} {:>6} {:>7} {:>8} | {:>10} {:>7} | {:>9} {:>8}",
+        "mesh",
+        "elem",
+        "5-step s",
+        "incr",
+        "Newton",
+        "F_T/F_N",
+        "compr. s",
+        "Newton",
+        "ccx s",
+        "speed-up"
+    );
+    let mu12 = mu_at(1.2, 100.0)?;
+    for (name, mesh, flat) in &meshes {
+        let r = five_steps(mesh, 1.2, 100.0, mu12, mu_alu)?;
+        // Frictionless compression at p = 1.2 (long-term Yeoh) on the flat-bottom
+        // mesh of the same layout, where the CalculiX rigid-plate deck applies.
+        let (csim, cwall) = crate::pipeline::simulate::fe_compression(flat, &Yeoh::paper(), 1.2)?;
+        let cnewton: usize = csim.steps.iter().map(|s| s.newton_iterations).sum();
+        let (ccx_s, speed) = if ccx {
+            let work = std::env::temp_dir().join(format!(
+                "treadwear-bench-ccx-{}-{}",
+                std::process::id(),
+                flat.elements.len()
+            ));
+            let c = crate::pipeline::simulate::compare_with_calculix(
+                flat,
+                &Yeoh::paper(),
+                &[1.2],
+                &work,
+            )?;
+            let _ = std::fs::remove_dir_all(&work);
+            (
+                format!("{:.3}", c.ccx_wall_s),
+                format!("{:.0}x", c.ccx_wall_s / cwall),
+            )
+        } else {
+            ("-".into(), "-".into())
+        };
+        println!(
+            "{:<24} {:>5} | {:>9.3} {:>6} {:>7} {:>8} | {:>10.4} {:>7} | {:>9} {:>8}",
+            name,
+            mesh.elements.len(),
+            r.wall_s,
+            r.increments,
+            r.newton,
+            if r.completed {
+                format!("{:.2}%", 100.0 * r.steady_error)
+            } else {
+                "failed".into()
+            },
+            cwall,
+            cnewton,
+            ccx_s,
+            speed
+        );
+        if let Some(f) = &r.failure {
+            println!("    {name}: {f}");
+        }
+    }
+    if args.grid {
+        let mesh = &meshes[1].1;
+        println!("\n20-condition grid on the 256-element pre-conditioned mesh (five steps, viscoelastic):");
+        println!(
+            "{:>6} {:>7} {:>7} | {:>9} {:>6} {:>7} {:>10} {:>6}",
+            "p", "v", "μ_sp", "wall s", "incr", "Newton", "steady err", "ok"
+        );
+        let mut ok = 0;
+        for &p in &[0.4, 0.8, 1.2, 1.6] {
+            for &v in &[10.0, 50.0, 100.0, 1000.0, 3000.0] {
+                let mu = mu_at(p, v)?;
+                let r = five_steps(mesh, p, v, mu, mu_alu)?;
+                let good = r.completed && r.steady_error <= 0.01;
+                ok += good as usize;
+                println!(
+                    "{:>6.1} {:>7.0} {:>7.3} | {:>9.3} {:>6} {:>7} {:>9.3}% {:>6}",
+                    p,
+                    v,
+                    mu,
+                    r.wall_s,
+                    r.increments,
+                    r.newton,
+                    100.0 * r.steady_error,
+                    if good { "yes" } else { "NO" }
+                );
+                if let Some(f) = &r.failure {
+                    println!("    {f}");
+                }
+            }
+        }
+        println!("grid: {ok}/20 conditions complete with steady sliding within 1 %");
+    }
+    match crate::bench::peak_memory_mib() {
+        Some(m) => println!("peak memory: {m:.1} MiB"),
+        None => println!("peak memory: unknown"),
+    }
+    if campaign.is_none() && args.campaign.exists() {
+        return Err(Error::stage(
+            "bench fe",
+            format!("{} is not a valid campaign", args.campaign.display()),
+        ));
+    }
+    Ok(())
 }

@@ -618,10 +618,25 @@ impl<'a> Solver<'a> {
         let mut res = vec![0.0; n];
         let mut fint = vec![0.0; u.len()];
         let mut h_new = base.history.clone();
+        // Warm start of the multipliers from the last converged increment; under
+        // load control they are scaled by the change of the applied force, so
+        // that a large load change (Step 2 unloads from the Step-1 reaction)
+        // does not start from multipliers that pull the surface open.
+        let scale = match control {
+            Control::Force(f) => {
+                let s: f64 = base.contact.iter().map(|c| c.lambda).sum();
+                if s > 0.0 && f > 0.0 {
+                    f / s
+                } else {
+                    1.0
+                }
+            }
+            Control::Position(_) => 1.0,
+        };
         let mut lambda: Vec<(f64, f64)> = base
             .contact
             .iter()
-            .map(|c| (c.lambda, c.lambda_mount))
+            .map(|c| (c.lambda * scale, c.lambda_mount))
             .collect();
         let mut iterations = 0;
         let mut max_solve_iterations = 0;

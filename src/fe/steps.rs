@@ -128,7 +128,7 @@ impl TestProgram {
                 a_mm_s2: 0.0,
                 mu: (0.0, 0.0),
                 mu_ramp_s: 0.0,
-                first_increment: 0.1,
+                first_increment: 0.25,
             },
             Step {
                 name: STEP_NAMES[1].into(),

@@ -311,6 +311,10 @@ pub fn fe_compression(
     };
     let mut steps = program.steps();
     steps.truncate(2);
+    // The material is rate independent: each step may go in one increment.
+    for s in &mut steps {
+        s.first_increment = 1.0;
+    }
     let solver = Solver::new(
         &model,
         Params {
