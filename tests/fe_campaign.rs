@@ -46,13 +46,22 @@ fn campaign_reader_interpolates_friction_in_p_and_log_v_and_keeps_covariates() {
 
 #[test]
 fn campaign_reader_errors_name_file_line_and_key() {
-    let d = campaign_dir("bad", "pressure_mpa,velocity_mm_s,mu\n0.4,10,1.2\n0.4,ten,1.0\n");
+    let d = campaign_dir(
+        "bad",
+        "pressure_mpa,velocity_mm_s,mu\n0.4,10,1.2\n0.4,ten,1.0\n",
+    );
     let e = Campaign::read(&d).unwrap_err().to_string();
-    assert!(e.contains("friction.csv:3") && e.contains("velocity_mm_s"), "{e}");
+    assert!(
+        e.contains("friction.csv:3") && e.contains("velocity_mm_s"),
+        "{e}"
+    );
     write(&d, "friction.csv", GRID);
     write(&d, "campaign.toml", "[block]\nlength_mm = -3\n");
     let e = Campaign::read(&d).unwrap_err().to_string();
-    assert!(e.contains("campaign.toml") && e.contains("block.length_mm"), "{e}");
+    assert!(
+        e.contains("campaign.toml") && e.contains("block.length_mm"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -63,7 +72,10 @@ fn bundled_lab_a_campaign_reads_with_the_full_grid() {
     for &p in &[0.4, 0.8, 1.2, 1.6] {
         for &v in &[10.0, 50.0, 100.0, 1000.0, 3000.0] {
             let m = c.friction.mu_sp(p, v).unwrap();
-            assert!(m.note.is_none() && (0.5..1.5).contains(&m.mu), "p {p} v {v}: {m:?}");
+            assert!(
+                m.note.is_none() && (0.5..1.5).contains(&m.mu),
+                "p {p} v {v}: {m:?}"
+            );
         }
     }
     assert!(c.material.maxwell.is_some());

@@ -90,6 +90,10 @@ pub struct Params {
     pub max_increment: f64,
     /// Backtracking line search (halvings; 0 disables).
     pub line_search: usize,
+    /// The full Newton step is accepted unless it raises ‖R‖₂ by more than
+    /// this factor (the residual mixes penalty-stiff contact rows with the
+    /// body's, so a strict decrease rejects good steps).
+    pub full_step_growth: f64,
     /// Keep a frame per increment (for `.vtu` output).
     pub keep_frames: bool,
 }
@@ -109,6 +113,7 @@ impl Default for Params {
             min_increment: 1.0e-7,
             max_increment: 1.0,
             line_search: 5,
+            full_step_growth: 10.0,
             keep_frames: true,
         }
     }
@@ -690,8 +695,9 @@ impl<'a> Solver<'a> {
                     *newton_total += iterations;
                     return Err(Attempt::Singular { iterations });
                 }
-                // Backtracking line search on ‖R‖₂: halve α until the residual
-                // decreases; if no trial decreases it, take the full Newton
+                // Backtracking line search on ‖R‖₂: the full step is taken unless it
+                // raises the residual by more than `full_step_growth`; otherwise α
+                // is halved until the residual decreases; if none does, the full Newton
                 // step (active-set changes may raise the residual transiently).
                 let r2 = norm2(&res);
                 let mut alpha = 1.0;
@@ -726,7 +732,16 @@ impl<'a> Solver<'a> {
                     ) {
                         Ok(()) => {
                             let r2t = norm2(&trial_res);
-                            if (r2t < r2 || n_ls == 0 || fallback) && r2t.is_finite() {
+                            if (r2t
+                                < r2 * if ls == 0 {
+                                    self.params.full_step_growth
+                                } else {
+                                    1.0
+                                }
+                                || n_ls == 0
+                                || fallback)
+                                && r2t.is_finite()
+                            {
                                 u = ut;
                                 ys = yt;
                                 std::mem::swap(&mut values, &mut trial_values);

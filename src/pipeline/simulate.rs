@@ -311,10 +311,10 @@ pub fn fe_compression(
     };
     let mut steps = program.steps();
     steps.truncate(2);
-    // The material is rate independent: each step may go in one increment.
-    for s in &mut steps {
-        s.first_increment = 1.0;
-    }
+    // The material is rate independent: the lift starts with a quarter, the
+    // loading step with one increment.
+    steps[0].first_increment = 0.25;
+    steps[1].first_increment = 1.0;
     let solver = Solver::new(
         &model,
         Params {
