@@ -639,7 +639,7 @@ fn densify(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let seg: Vec<f64> = lens.clone();
     lens.sort_by(f64::total_cmp);
     let median = lens[m / 2];
-    if !(median > 0.0) {
+    if median.is_nan() || median <= 0.0 {
         return pts.to_vec();
     }
     let mut out = Vec::with_capacity(m);
