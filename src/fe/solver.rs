@@ -96,6 +96,11 @@ pub struct Params {
     pub full_step_growth: f64,
     /// Keep a frame per increment (for `.vtu` output).
     pub keep_frames: bool,
+    /// Newton predictor: start each increment from the linear extrapolation
+    /// of the last two converged increments of the same step (displacements
+    /// and surface height, scaled by Δt/Δt_prev, capped at 2); the converged
+    /// answer does not depend on the start, only the iteration count does.
+    pub predictor: bool,
 }
 
 impl Default for Params {
@@ -107,14 +112,15 @@ impl Default for Params {
             max_newton: 16,
             max_augmentations: 30,
             tol_residual: 1.0e-8,
-            growth: 3.0,
+            growth: 1.5,
             easy_iterations: 5,
-            cutback: 0.25,
+            cutback: 0.5,
             min_increment: 1.0e-7,
             max_increment: 1.0,
             line_search: 5,
             full_step_growth: 10.0,
             keep_frames: true,
+            predictor: true,
         }
     }
 }
@@ -594,6 +600,7 @@ impl<'a> Solver<'a> {
         f_start: f64,
         tau: f64,
         dt: f64,
+        prev: Option<&(State, f64)>,
         newton_total: &mut usize,
     ) -> Result<Increment, Attempt> {
         let mesh = self.model.mesh;
@@ -618,6 +625,19 @@ impl<'a> Solver<'a> {
             Control::Position(y) => y,
             Control::Force(_) => base.ys,
         };
+        let mut predicted = false;
+        if let Some((p, dt_prev)) = prev.filter(|_| self.params.predictor) {
+            if *dt_prev > 0.0 {
+                let r = (dt / dt_prev).min(2.0);
+                for (ui, pi) in u.iter_mut().zip(&p.u) {
+                    *ui += r * (*ui - pi);
+                }
+                if let Control::Force(_) = control {
+                    ys += r * (base.ys - p.ys);
+                }
+                predicted = true;
+            }
+        }
         let n = self.pattern.n;
         let mut values = vec![0.0; self.pattern.nnz()];
         let mut res = vec![0.0; n];
@@ -668,6 +688,31 @@ impl<'a> Solver<'a> {
                 &mut fint,
                 &mut h_new,
             );
+            let r0 = match r0 {
+                // A predictor that inverts an element falls back to the committed state.
+                Err(_) if predicted => {
+                    u.copy_from_slice(&base.u);
+                    if let Control::Force(_) = control {
+                        ys = base.ys;
+                    }
+                    self.assemble(
+                        &u,
+                        ys,
+                        xs,
+                        control,
+                        mu,
+                        dt,
+                        base,
+                        &lambda,
+                        &mut values,
+                        &mut res,
+                        &mut fint,
+                        &mut h_new,
+                    )
+                }
+                r => r,
+            };
+            predicted = false;
             if let Err((element, det_f)) = r0 {
                 return Err(Attempt::Inverted { element, det_f });
             }
@@ -1014,19 +1059,30 @@ impl<'a> Solver<'a> {
                 .map(|r| r.tangential_force_n)
                 .unwrap_or(0.0);
             let mut completed = step.duration_s <= 0.0;
+            let mut prev: Option<(State, f64)> = None;
             while step.duration_s > 0.0 && tau < step.duration_s * (1.0 - 1e-12) {
                 dt = dt.min(step.duration_s - tau).min(dt_max);
                 if step.duration_s - tau - dt < 1e-9 * step.duration_s {
                     dt = step.duration_s - tau;
                 }
-                match self.increment(&state, si, step, &start, f_start, tau + dt, dt, &mut newton) {
+                match self.increment(
+                    &state,
+                    si,
+                    step,
+                    &start,
+                    f_start,
+                    tau + dt,
+                    dt,
+                    prev.as_ref(),
+                    &mut newton,
+                ) {
                     Ok(inc) => {
                         tau += dt;
                         increments += 1;
                         let easy = inc.max_solve_iterations <= self.params.easy_iterations;
                         f_current = inc.record.normal_force_n;
                         ft_end = inc.record.tangential_force_n;
-                        state = inc.state;
+                        prev = Some((std::mem::replace(&mut state, inc.state), dt));
                         last_pressure = inc.pressure;
                         if self.params.keep_frames {
                             frames.push(Frame {
