@@ -312,9 +312,10 @@ pub fn fe_compression(
     let mut steps = program.steps();
     steps.truncate(2);
     // The material is rate independent: the lift starts with a quarter, the
-    // loading step with one increment.
+    // loading step (which unloads from the lift's reaction to p·A) with a half
+    // (a single increment fails and is cut back to a half anyway).
     steps[0].first_increment = 0.25;
-    steps[1].first_increment = 1.0;
+    steps[1].first_increment = 0.5;
     let solver = Solver::new(
         &model,
         Params {
