@@ -19,9 +19,10 @@
 
 use crate::compare::bottom_curve;
 use crate::error::{Error, Result};
+use crate::io::png_bytes;
 use crate::io::OutDir;
 use crate::photo::align::{rms_difference, Affine2, Backend};
-use crate::pipeline::photos::{photos_command, png_bytes, thread_cpu_s, CommandParams};
+use crate::pipeline::photos::{photos_command, thread_cpu_s, CommandParams};
 use std::time::Instant;
 
 /// Arguments of `treadwear bench photos`.
@@ -145,8 +146,8 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
         let camp = base.join(&spec.name);
         let dir = camp.join("tests").join(&spec.name);
         let o = OutDir::new(&dir)?;
-        o.write("before.png", png_bytes(&pair.before)?)?;
-        o.write("after.png", png_bytes(&pair.after)?)?;
+        o.write("before.png", png_bytes(&pair.before, false)?)?;
+        o.write("after.png", png_bytes(&pair.after, false)?)?;
         o.write(
             "test.toml",
             format!("pressure_mpa = 1.0\nvelocity_mm_s = 100.0\nruns = 20\n\n[photo]\nblock_length_mm = {}\n", t.length_mm),

@@ -3,9 +3,11 @@
 //! pipeline uses these.
 
 mod csv;
+mod image;
 mod outdir;
 
 pub use csv::{read_csv, CsvTable};
+pub use image::{png_bytes, read_photo};
 pub use outdir::OutDir;
 
 use crate::error::{Error, Result};

@@ -16,31 +16,7 @@ pub struct ContourRun {
     pub method: &'static str,
 }
 
-/// Read an image file (PNG or JPEG, format guessed from the content), naming
-/// the file in every error.
-pub fn read_photo(path: &Path) -> Result<image::RgbImage> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let format = match image::guess_format(&bytes) {
-        Ok(f @ (image::ImageFormat::Png | image::ImageFormat::Jpeg)) => f,
-        Ok(f) => {
-            return Err(Error::Image {
-                file: path.to_path_buf(),
-                reason: format!("{f:?} images are not supported; give a PNG or JPEG photo"),
-            })
-        }
-        Err(_) => {
-            return Err(Error::Image {
-                file: path.to_path_buf(),
-                reason: "not a PNG or JPEG image (unrecognised content)".into(),
-            })
-        }
-    };
-    let img = image::load_from_memory_with_format(&bytes, format).map_err(|e| Error::Image {
-        file: path.to_path_buf(),
-        reason: format!("{e} (the file is damaged or not a supported image)"),
-    })?;
-    Ok(img.to_rgb8())
-}
+pub use crate::io::read_photo;
 
 /// Photo file -> contour in mm. `length_mm` is the measured block length
 /// (Section 2.5.2); errors name the file.

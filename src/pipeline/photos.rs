@@ -9,6 +9,7 @@
 use crate::compare::{photo_wear, PhotoWear, PhotoWearParams};
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
+use crate::io::{png_bytes, read_photo};
 use crate::io::{read_csv, read_toml, OutDir};
 use crate::photo::align::{self, AlignParams, Alignment, Exclusion};
 use crate::photo::{contour_from_photo, pixel_to_mm, scale_to_mm, ContourParams, PixelContour};
@@ -336,31 +337,6 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
     })
 }
 
-/// Read a photo (PNG or JPEG) as RGB.
-pub fn read_photo(path: &Path) -> Result<RgbImage> {
-    let img = image::ImageReader::open(path)
-        .map_err(|e| Error::io(path, e))?
-        .with_guessed_format()
-        .map_err(|e| Error::io(path, e))?
-        .decode()
-        .map_err(|e| Error::Image {
-            file: path.to_path_buf(),
-            reason: e.to_string(),
-        })?;
-    Ok(img.to_rgb8())
-}
-
-/// Encode an RGB image as PNG with fast compression (outputs are large
-/// photos; the encoder's time counts in the `photos` command).
-pub fn png_bytes(img: &RgbImage) -> Result<Vec<u8>> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    let mut bytes = Vec::new();
-    let enc = PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub);
-    img.write_with_encoder(enc)
-        .map_err(|e| Error::stage("png encoding", e))?;
-    Ok(bytes)
-}
-
 /// JSON of an alignment (`photos.json` key `alignment`, `alignment.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct AlignmentJson {
@@ -544,21 +520,17 @@ pub fn photos_command(
     o.write("wear_profile.csv", profile_csv(&r.wear))?;
     o.write(
         "matches.png",
-        png_bytes(&align::match_image(
-            &r.gray[0],
-            &r.gray[1],
-            &r.alignment,
-            2400,
-        ))?,
+        png_bytes(
+            &align::match_image(&r.gray[0], &r.gray[1], &r.alignment, 2400),
+            false,
+        )?,
     )?;
     o.write(
         "overlay.png",
-        png_bytes(&overlay_image(
-            &before,
-            &r.before_px,
-            &r.after_in_before_px,
-            2000,
-        ))?,
+        png_bytes(
+            &overlay_image(&before, &r.before_px, &r.after_in_before_px, 2000),
+            false,
+        )?,
     )?;
     let warped = align::warp_rgb(
         &after,
@@ -566,7 +538,7 @@ pub fn photos_command(
         before.width(),
         before.height(),
     );
-    o.write("after_warped.png", png_bytes(&warped)?)?;
+    o.write("after_warped.png", png_bytes(&warped, false)?)?;
     let json = PhotosJson {
         mass_loss_mg: r.wear.mass_loss_mg,
         area_mm2: r.wear.area_mm2,
@@ -621,10 +593,10 @@ pub fn align_command(
     let (al, gray, wall, _) = align_pair(&before, &after, &ex, &params.align)?;
     let o = OutDir::new(out)?;
     let warped = align::warp_rgb(&after, &al.before_to_after, before.width(), before.height());
-    o.write("after_warped.png", png_bytes(&warped)?)?;
+    o.write("after_warped.png", png_bytes(&warped, false)?)?;
     o.write(
         "matches.png",
-        png_bytes(&align::match_image(&gray[0], &gray[1], &al, 2400))?,
+        png_bytes(&align::match_image(&gray[0], &gray[1], &al, 2400), false)?,
     )?;
     let json = AlignmentJson::new(&al, wall);
     #[derive(Serialize)]

@@ -35,21 +35,7 @@ pub struct TestConditions {
     pub runs: u32,
 }
 
-/// Encode a photo as PNG (deterministic: fixed compression and filter).
-/// `small` selects the slow best compression (for committed samples).
-pub fn png_bytes(img: &image::RgbImage, small: bool) -> Result<Vec<u8>> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    let mut bytes = Vec::new();
-    let level = if small {
-        CompressionType::Best
-    } else {
-        CompressionType::Fast
-    };
-    let enc = PngEncoder::new_with_quality(&mut bytes, level, FilterType::Adaptive);
-    img.write_with_encoder(enc)
-        .map_err(|e| Error::stage("png encoding", e))?;
-    Ok(bytes)
-}
+pub use crate::io::png_bytes;
 
 /// `test.toml` of a rendered case, with the comments of `FORMATS.md`.
 pub fn test_toml(cond: &TestConditions, truth: &Truth) -> String {

@@ -1,0 +1,46 @@
+//! Photos in and images out: the one place that decodes and encodes images.
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Read a side photo (PNG or JPEG) as RGB; errors name the file and say
+/// whether it is unreadable, of another format, or damaged.
+pub fn read_photo(path: &Path) -> Result<image::RgbImage> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let format = match image::guess_format(&bytes) {
+        Ok(f @ (image::ImageFormat::Png | image::ImageFormat::Jpeg)) => f,
+        Ok(f) => {
+            return Err(Error::Image {
+                file: path.to_path_buf(),
+                reason: format!("{f:?} images are not supported; give a PNG or JPEG photo"),
+            })
+        }
+        Err(_) => {
+            return Err(Error::Image {
+                file: path.to_path_buf(),
+                reason: "not a PNG or JPEG image (unrecognised content)".into(),
+            })
+        }
+    };
+    let img = image::load_from_memory_with_format(&bytes, format).map_err(|e| Error::Image {
+        file: path.to_path_buf(),
+        reason: format!("{e} (the file is damaged or not a supported image)"),
+    })?;
+    Ok(img.to_rgb8())
+}
+
+/// Encode a photo as PNG (deterministic: fixed compression and filter).
+/// `small` selects the slow best compression (for committed samples).
+pub fn png_bytes(img: &image::RgbImage, small: bool) -> Result<Vec<u8>> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let mut bytes = Vec::new();
+    let level = if small {
+        CompressionType::Best
+    } else {
+        CompressionType::Fast
+    };
+    let enc = PngEncoder::new_with_quality(&mut bytes, level, FilterType::Adaptive);
+    img.write_with_encoder(enc)
+        .map_err(|e| Error::stage("png encoding", e))?;
+    Ok(bytes)
+}
