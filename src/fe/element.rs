@@ -310,56 +310,8 @@ impl Element for Quad4 {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use nalgebra::Matrix6;
 
-    /// Compressible neo-Hookean test material,
-    /// W = μ/2 (I1 − 3 − 2 ln J) + λ/2 (ln J)², S = μ (I − C⁻¹) + λ ln J C⁻¹.
-    pub struct NeoHooke {
-        pub mu: f64,
-        pub lambda: f64,
-    }
-
-    impl NeoHooke {
-        pub fn from_e_nu(e: f64, nu: f64) -> Self {
-            NeoHooke {
-                mu: e / (2.0 * (1.0 + nu)),
-                lambda: e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
-            }
-        }
-    }
-
-    #[allow(non_snake_case)]
-    impl Material for NeoHooke {
-        fn history_len(&self) -> usize {
-            0
-        }
-        fn energy(&self, C: &Matrix3<f64>) -> f64 {
-            let J = C.determinant().sqrt();
-            0.5 * self.mu * (C.trace() - 3.0 - 2.0 * J.ln()) + 0.5 * self.lambda * J.ln().powi(2)
-        }
-        fn update(
-            &self,
-            C: &Matrix3<f64>,
-            _dt: f64,
-            _h_n: &[f64],
-            _h_new: &mut [f64],
-        ) -> (Matrix3<f64>, Matrix6<f64>) {
-            let Ci = C.try_inverse().unwrap();
-            let lnJ = 0.5 * C.determinant().ln();
-            let S = self.mu * (Matrix3::identity() - Ci) + self.lambda * lnJ * Ci;
-            // D_ijkl = λ Ci_ij Ci_kl + 2(μ − λ lnJ) Ci_ik Ci_jl (sym.)
-            let vi = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
-            let mut D = Matrix6::zeros();
-            for (r, &(i, j)) in vi.iter().enumerate() {
-                for (c, &(k, l)) in vi.iter().enumerate() {
-                    let sym = 0.5 * (Ci[(i, k)] * Ci[(j, l)] + Ci[(i, l)] * Ci[(j, k)]);
-                    D[(r, c)] = self.lambda * Ci[(i, j)] * Ci[(k, l)]
-                        + 2.0 * (self.mu - self.lambda * lnJ) * sym;
-                }
-            }
-            (S, D)
-        }
-    }
+    pub use crate::material::NeoHooke;
 
     fn sample_element() -> (Vec<f64>, Vec<f64>) {
         let x0 = vec![0.0, 0.0, 2.0, 0.2, 1.8, 1.5, -0.1, 1.2];

@@ -10,12 +10,14 @@
 //! * [`Yeoh`]: hyperelastic long-term response (Eq. 16-19), no history.
 //! * [`Viscoelastic`]: Yeoh + generalized Maxwell (Eq. 10-14), with the
 //!   γ normalisation stated on the type.
+//! * [`NeoHooke`]: compressible neo-Hookean reference material for verification.
 //! * [`MaterialFile`]: `material.toml`, validated, builds a `Box<dyn Material>`.
 
 mod error;
 mod file;
 mod law;
 mod maxwell;
+mod neo_hooke;
 pub mod voigt;
 mod volumetric;
 mod yeoh;
@@ -24,5 +26,6 @@ pub use error::ParamError;
 pub use file::{prony_toml, yeoh_toml, MaterialFile, YeohParams};
 pub use law::{cauchy_stress, Material};
 pub use maxwell::{Prony, Viscoelastic, PAPER_GAMMA, PAPER_TAU};
+pub use neo_hooke::NeoHooke;
 pub use volumetric::Volumetric;
 pub use yeoh::{Yeoh, PAPER_C10, PAPER_C20, PAPER_C30, PAPER_NU};

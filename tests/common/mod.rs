@@ -5,57 +5,7 @@
 
 use nalgebra::{Matrix3, Matrix6};
 use treadwear::material::Material;
-
-pub struct NeoHooke {
-    pub mu: f64,
-    pub lambda: f64,
-}
-
-impl NeoHooke {
-    pub fn from_e_nu(e: f64, nu: f64) -> Self {
-        NeoHooke {
-            mu: e / (2.0 * (1.0 + nu)),
-            lambda: e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
-        }
-    }
-
-    /// Principal second Piola-Kirchhoff stress for principal stretches.
-    pub fn s_principal(&self, l: [f64; 3]) -> [f64; 3] {
-        let lnj = (l[0] * l[1] * l[2]).ln();
-        l.map(|li| self.mu * (1.0 - 1.0 / (li * li)) + self.lambda * lnj / (li * li))
-    }
-}
-
-impl Material for NeoHooke {
-    fn history_len(&self) -> usize {
-        0
-    }
-    fn energy(&self, C: &Matrix3<f64>) -> f64 {
-        let J = C.determinant().sqrt();
-        0.5 * self.mu * (C.trace() - 3.0 - 2.0 * J.ln()) + 0.5 * self.lambda * J.ln().powi(2)
-    }
-    fn update(
-        &self,
-        C: &Matrix3<f64>,
-        _dt: f64,
-        _h_n: &[f64],
-        _h_new: &mut [f64],
-    ) -> (Matrix3<f64>, Matrix6<f64>) {
-        let Ci = C.try_inverse().unwrap();
-        let lnJ = 0.5 * C.determinant().ln();
-        let S = self.mu * (Matrix3::identity() - Ci) + self.lambda * lnJ * Ci;
-        let vi = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
-        let mut D = Matrix6::zeros();
-        for (r, &(i, j)) in vi.iter().enumerate() {
-            for (c, &(k, l)) in vi.iter().enumerate() {
-                let sym = 0.5 * (Ci[(i, k)] * Ci[(j, l)] + Ci[(i, l)] * Ci[(j, k)]);
-                D[(r, c)] = self.lambda * Ci[(i, j)] * Ci[(k, l)]
-                    + 2.0 * (self.mu - self.lambda * lnJ) * sym;
-            }
-        }
-        (S, D)
-    }
-}
+pub use treadwear::material::NeoHooke;
 
 /// One-branch viscoelastic test material (the structure of Eq. 10-14 with a
 /// neo-Hookean isochoric-free equilibrium part): S = S_eq + S_neq with
