@@ -13,7 +13,7 @@
 //! committed state with a smaller Δt.
 
 use super::assembly::Pattern;
-use super::contact::{counter_surface, mount, FrictionLaw, NodeContactState};
+use super::contact::{counter_surface, mount, FrictionLaw, NodeContactState, NodeResponse};
 use super::element::{Element, Quad4};
 use super::state::{ContactHistory, ContactNodeRecord, Frame, IncrementRecord, State};
 use super::steps::{Step, Vertical};
@@ -466,6 +466,38 @@ impl<'a> Solver<'a> {
 
     /// Assemble residual and tangent. Returns the residual, the internal force
     /// (all dofs) and the trial history, or the first inverted element.
+    /// Response of contact candidate `i`, now at `xy` (current configuration),
+    /// to the counter surface at height `ys` and horizontal position `xs`, from
+    /// the committed state `base` with the current augmented-Lagrangian
+    /// multiplier `lambda_n`.
+    #[allow(clippy::too_many_arguments)]
+    fn contact_response(
+        &self,
+        i: usize,
+        xy: [f64; 2],
+        ys: f64,
+        xs: f64,
+        mu: f64,
+        dt: f64,
+        base: &State,
+        lambda_n: f64,
+    ) -> NodeResponse {
+        let c = &self.cands[i];
+        counter_surface(
+            xy[1],
+            ys,
+            xy[0] - xs,
+            &NodeContactState {
+                lambda: lambda_n,
+                ..base.contact[i]
+            },
+            c.k,
+            mu,
+            self.params.friction,
+            dt,
+        )
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn assemble(
         &self,
@@ -533,19 +565,7 @@ impl<'a> Solver<'a> {
             let n = c.node;
             let x = mesh.nodes[n][0] + u[2 * n];
             let y = mesh.nodes[n][1] + u[2 * n + 1];
-            let r = counter_surface(
-                y,
-                ys,
-                x - xs,
-                &NodeContactState {
-                    lambda: lambda[i].0,
-                    ..base.contact[i]
-                },
-                c.k,
-                mu,
-                self.params.friction,
-                dt,
-            );
+            let r = self.contact_response(i, [x, y], ys, xs, mu, dt, base, lambda[i].0);
             fsum += r.n;
             if let Some(ex) = c.eqx {
                 res[ex] -= r.t;
@@ -876,19 +896,7 @@ impl<'a> Solver<'a> {
             let nd = c.node;
             let x = mesh.nodes[nd][0] + u[2 * nd];
             let y = mesh.nodes[nd][1] + u[2 * nd + 1];
-            let r = counter_surface(
-                y,
-                ys,
-                x - xs,
-                &NodeContactState {
-                    lambda: lambda[i].0,
-                    ..base.contact[i]
-                },
-                c.k,
-                mu,
-                self.params.friction,
-                dt,
-            );
+            let r = self.contact_response(i, [x, y], ys, xs, mu, dt, base, lambda[i].0);
             let m = self
                 .model
                 .mount_y
