@@ -84,25 +84,11 @@ pub fn quad_figures(c: [[f64; 2]; 4]) -> (f64, f64, f64, f64) {
 
 /// Quality figures of a quad mesh (no limits applied).
 pub fn quad_quality(mesh: &QuadMesh) -> Quality {
-    let mut q = Quality {
-        elements: mesh.elements.len(),
-        min_scaled_jacobian: f64::INFINITY,
-        worst_element: 0,
-        max_aspect_ratio: 0.0,
-        min_angle_deg: f64::INFINITY,
-        max_angle_deg: f64::NEG_INFINITY,
-    };
-    for (e, el) in mesh.elements.iter().enumerate() {
-        let (sj, ar, amin, amax) = quad_figures(el.map(|n| mesh.nodes[n]));
-        if sj < q.min_scaled_jacobian {
-            q.min_scaled_jacobian = sj;
-            q.worst_element = e;
-        }
-        q.max_aspect_ratio = q.max_aspect_ratio.max(ar);
-        q.min_angle_deg = q.min_angle_deg.min(amin);
-        q.max_angle_deg = q.max_angle_deg.max(amax);
-    }
-    q
+    reduce(
+        mesh.elements
+            .iter()
+            .map(|el| quad_figures(el.map(|n| mesh.nodes[n]))),
+    )
 }
 
 fn limits(
@@ -229,25 +215,11 @@ pub fn hex_figures(c: [[f64; 3]; 8]) -> (f64, f64, f64, f64) {
 
 /// Quality figures of a hex mesh.
 pub fn hex_quality(mesh: &HexMesh) -> Quality {
-    let mut q = Quality {
-        elements: mesh.elements.len(),
-        min_scaled_jacobian: f64::INFINITY,
-        worst_element: 0,
-        max_aspect_ratio: 0.0,
-        min_angle_deg: f64::INFINITY,
-        max_angle_deg: f64::NEG_INFINITY,
-    };
-    for (e, el) in mesh.elements.iter().enumerate() {
-        let (sj, ar, amin, amax) = hex_figures(el.map(|n| mesh.nodes[n]));
-        if sj < q.min_scaled_jacobian {
-            q.min_scaled_jacobian = sj;
-            q.worst_element = e;
-        }
-        q.max_aspect_ratio = q.max_aspect_ratio.max(ar);
-        q.min_angle_deg = q.min_angle_deg.min(amin);
-        q.max_angle_deg = q.max_angle_deg.max(amax);
-    }
-    q
+    reduce(
+        mesh.elements
+            .iter()
+            .map(|el| hex_figures(el.map(|n| mesh.nodes[n]))),
+    )
 }
 
 /// Quality of a hex mesh, or an error naming the element (see [`check_quad`]).
@@ -260,6 +232,31 @@ pub fn check_hex(mesh: &HexMesh, params: &QualityParams) -> Result<Quality, Mesh
         params,
     )?;
     Ok(hex_quality(mesh))
+}
+
+/// Fold per-element figures `(scaled Jacobian, aspect ratio, min angle, max
+/// angle)` into mesh figures, remembering the element with the lowest scaled
+/// Jacobian.
+fn reduce(figures: impl Iterator<Item = (f64, f64, f64, f64)>) -> Quality {
+    let mut q = Quality {
+        elements: 0,
+        min_scaled_jacobian: f64::INFINITY,
+        worst_element: 0,
+        max_aspect_ratio: 0.0,
+        min_angle_deg: f64::INFINITY,
+        max_angle_deg: f64::NEG_INFINITY,
+    };
+    for (e, (sj, ar, amin, amax)) in figures.enumerate() {
+        q.elements += 1;
+        if sj < q.min_scaled_jacobian {
+            q.min_scaled_jacobian = sj;
+            q.worst_element = e;
+        }
+        q.max_aspect_ratio = q.max_aspect_ratio.max(ar);
+        q.min_angle_deg = q.min_angle_deg.min(amin);
+        q.max_angle_deg = q.max_angle_deg.max(amax);
+    }
+    q
 }
 
 #[cfg(test)]
