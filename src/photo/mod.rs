@@ -19,6 +19,7 @@
 
 pub mod align;
 mod background;
+mod chroma;
 mod draw;
 mod equalize;
 mod flood;
@@ -33,6 +34,7 @@ mod sobel;
 pub mod testscene;
 
 pub use background::remove_background;
+pub use chroma::{chroma_axis, chroma_cue, ChromaCue, CHROMA_MIN_SNR};
 pub use equalize::equalize;
 pub use flood::flood_fill;
 pub use gaussian::{gaussian, gaussian_kernel};
@@ -42,7 +44,7 @@ pub use robust::{
     detect_block, detect_top_surface, fill_holes, local_threshold, refine_edges,
     remove_bottom_particles, BlockDetection, RobustParams,
 };
-pub use scale::{pixel_to_mm, scale_to_mm, Scaled};
+pub use scale::{fit_walls, pixel_to_mm, scale_to_mm, Scaled, WallLine};
 pub use sobel::sobel;
 
 use image::{ImageBuffer, Luma, RgbImage};

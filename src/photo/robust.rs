@@ -86,9 +86,10 @@
 //!    mm (see the benchmark).
 //!    Fixes: the 0.9-level bias of the paper chain, pixel staircase, noise.
 
+use super::chroma::{chroma_cue, ChromaCue, CHROMA_MIN_SNR};
 use super::draw;
 use super::{
-    gaussian, luma, marching_squares, signed_area_image, ContourError, ContourOutput,
+    fit_walls, gaussian, luma, marching_squares, signed_area_image, ContourError, ContourOutput,
     ContourParams, GrayF32, PixelContour,
 };
 use image::{GrayImage, RgbImage};
@@ -849,8 +850,25 @@ pub fn remove_bottom_particles(
                 o[r * wu + c] = 0;
             }
         }
-        let (o0, o1) = ((ca + s).saturating_sub(2), (ca + e + 2).min(wu));
-        occluded[o0..o1].iter_mut().for_each(|v| *v = true);
+        // Occluded: the columns where the bump is at least the minimal
+        // height (not the 1 px jags of the run around it), and beyond them
+        // about the bump's height, which the blurred flanks of a round
+        // particle reach.
+        let mut k = s;
+        while k < e {
+            if (diff[k] as f64) < min_height_px {
+                k += 1;
+                continue;
+            }
+            let k0 = k;
+            while k < e && (diff[k] as f64) >= min_height_px {
+                k += 1;
+            }
+            let sub_peak = diff[k0..k].iter().max().copied().unwrap_or(0);
+            let margin = 2 + sub_peak.max(0) as usize;
+            let (o0, o1) = ((ca + k0).saturating_sub(margin), (ca + k + margin).min(wu));
+            occluded[o0..o1].iter_mut().for_each(|v| *v = true);
+        }
     }
     (out, occluded)
 }
@@ -1232,8 +1250,28 @@ pub fn refine_edges(
     model_sigma: f64,
     occluded: &dyn Fn([f64; 2], [f64; 2]) -> bool,
 ) -> (Vec<[f64; 2]>, Vec<bool>) {
+    let normals = outward_normals(base);
+    let skip: Vec<bool> = base
+        .iter()
+        .zip(&normals)
+        .map(|(&p, &nr)| occluded(p, nr))
+        .collect();
+    refine_edges_skip(
+        smoothed,
+        base,
+        search_px,
+        offset_smoothing,
+        offset_smoothing,
+        model_sigma,
+        &skip,
+    )
+}
+
+/// Outward unit normals of a closed, world-CCW polyline in image
+/// coordinates (central differences).
+fn outward_normals(base: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let n = base.len();
-    let normals: Vec<[f64; 2]> = (0..n)
+    (0..n)
         .map(|i| {
             let a = base[(i + n - 1) % n];
             let b = base[(i + 1) % n];
@@ -1242,7 +1280,22 @@ pub fn refine_edges(
             // Outward normal of a world-CCW contour in image coordinates.
             [-tr / l, tc / l]
         })
-        .collect();
+        .collect()
+}
+
+/// [`refine_edges`] with the points not to measure given per index.
+#[allow(clippy::too_many_arguments)]
+fn refine_edges_skip(
+    smoothed: &GrayF32,
+    base: &[[f64; 2]],
+    search_px: f64,
+    offset_smoothing: f64,
+    max_smoothing: f64,
+    model_sigma: f64,
+    skip: &[bool],
+) -> (Vec<[f64; 2]>, Vec<bool>) {
+    let n = base.len();
+    let normals = outward_normals(base);
     // Kink edges (shadow as dark as the rubber at the edge): the step+ramp
     // model decides where the ramp dominates the step over two blur widths.
     // A wide fit (+-16 px window, 1 px samples) finds the kink even when the
@@ -1252,7 +1305,7 @@ pub fn refine_edges(
     let mut kink = vec![f64::NAN; n];
     let mut fitted = vec![f64::NAN; n];
     for i in 0..n {
-        if occluded(base[i], normals[i]) {
+        if skip[i] {
             continue;
         }
         let nr = normals[i];
@@ -1270,7 +1323,7 @@ pub fn refine_edges(
     let mut t1 = vec![f64::NAN; n];
     let mut strength = vec![0.0; n];
     for i in 0..n {
-        if occluded(base[i], normals[i]) || !kink[i].is_nan() {
+        if skip[i] || !kink[i].is_nan() {
             continue;
         }
         if let Some((t, d, edge)) =
@@ -1332,8 +1385,27 @@ pub fn refine_edges(
             d2[i] = fitted[i];
         }
     }
-    // Smooth the offsets along the contour over measured neighbours.
-    let sig = offset_smoothing.max(0.0);
+    // Smooth the offsets along the contour over measured neighbours. With
+    // `max_smoothing` above `offset_smoothing` the width adapts to the noise
+    // of the offsets: their scatter `sd` (from second differences of
+    // neighbours, robust) is brought to about 0.1 px by a Gaussian of
+    // `(sd / 0.1)^2 / (2 sqrt(pi))` vertices (white noise shrinks by the
+    // square root of that), within [offset_smoothing, max_smoothing].
+    let mut sig = offset_smoothing.max(0.0);
+    if max_smoothing > sig {
+        let mut r2: Vec<f64> = (0..n)
+            .filter_map(|i| {
+                let (a, b, c) = (d2[(i + n - 1) % n], d2[i], d2[(i + 1) % n]);
+                (!(a.is_nan() || b.is_nan() || c.is_nan())).then(|| (b - 0.5 * (a + c)).abs())
+            })
+            .collect();
+        if r2.len() >= 10 {
+            r2.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            let sd = 1.4826 * r2[r2.len() / 2] / 1.5f64.sqrt();
+            let want = (sd / 0.1).powi(2) / (2.0 * std::f64::consts::PI.sqrt());
+            sig = want.clamp(sig, max_smoothing);
+        }
+    }
     let mut d = d2.clone();
     if sig > 0.0 {
         let r = (3.0 * sig).ceil() as i64;
@@ -1366,7 +1438,14 @@ pub fn refine_edges(
             }
         })
         .collect();
-    // Bridge unmeasured runs linearly between the measured neighbours.
+    bridge_unmeasured(&mut out, &measured);
+    (out, measured)
+}
+
+/// Bridge the unmeasured runs of a closed polyline linearly between their
+/// measured neighbours (in place).
+fn bridge_unmeasured(out: &mut [[f64; 2]], measured: &[bool]) {
+    let n = out.len();
     if measured.iter().any(|&m| m) {
         let n_i = n as i64;
         let mut i = 0i64;
@@ -1395,7 +1474,61 @@ pub fn refine_edges(
             i = b;
         }
     }
-    (out, measured)
+}
+
+/// Which contour points take their edge from the chroma feature (step 6b).
+/// Along the outward normal at each base point, `L_in` / `L_out` are the
+/// mean luma at 2, 3, 4 `model_sigma` inside / outside, and the chroma step
+/// is the same difference of the chroma feature. Where a shadow ramp starts
+/// at the edge, the outside is `S(t) B`; the gradient peak of a blurred step
+/// `A` plus a ramp of slope `m` is displaced by `sigma^2 m / A`, and for the
+/// luma `m / A = S' L_B / (S L_B - L_R)`, for the chroma feature (zero on the
+/// rubber) `S' / S`: the luma's displacement is the chroma's divided by the
+/// luma's Weber contrast `c_L = (L_out - L_in) / L_out`. A point takes the
+/// chroma edge where `c_L < 1/2` (the luma edge would be displaced more than
+/// twice as much) and the chroma step is above `CHROMA_MIN_SNR` times the
+/// chroma noise; elsewhere the luma keeps its finer resolution (chroma is
+/// often subsampled by JPEG and demosaicing). The decision is a majority over
+/// +-10 vertices, so that it does not flicker along the contour.
+fn chroma_edge_points(
+    luma: &GrayF32,
+    cue: &ChromaCue,
+    base: &[[f64; 2]],
+    normals: &[[f64; 2]],
+    model_sigma: f64,
+) -> Vec<bool> {
+    let n = base.len();
+    let means = |img: &GrayF32, i: usize| -> (f64, f64) {
+        let (p, nr) = (base[i], normals[i]);
+        let (mut a, mut b) = (0.0, 0.0);
+        for k in [2.0, 3.0, 4.0] {
+            let t = k * model_sigma;
+            a += sample(img, p[0] - t * nr[0], p[1] - t * nr[1]);
+            b += sample(img, p[0] + t * nr[0], p[1] + t * nr[1]);
+        }
+        (a / 3.0, b / 3.0)
+    };
+    let raw: Vec<bool> = (0..n)
+        .map(|i| {
+            let (l_in, l_out) = means(luma, i);
+            let (f_in, f_out) = means(&cue.feature, i);
+            let weber = if l_out > 0.0 {
+                (l_out - l_in) / l_out
+            } else {
+                0.0
+            };
+            weber < 0.5 && f_out - f_in > CHROMA_MIN_SNR * cue.feature_noise
+        })
+        .collect();
+    let half = 10i64;
+    (0..n as i64)
+        .map(|i| {
+            let k = (-half..=half)
+                .filter(|&j| raw[(i + j).rem_euclid(n as i64) as usize])
+                .count() as i64;
+            2 * k > 2 * half + 1
+        })
+        .collect()
 }
 
 /// Sutherland-Hodgman clip of a closed polygon to the half-plane `row >= top`.
@@ -1651,6 +1784,34 @@ pub(crate) fn contour_robust(
     }
     keep_component(&mut region, rwu, rhu, seed_i);
     fill_holes_bool(&mut region, rwu, rhu);
+    // 4b. Chroma: board pixels that a shadow made as dark as the rubber
+    // leave the region (see `chroma.rs`); below the blur zone of the glue.
+    let cue = chroma_cue(
+        img,
+        [rx0, ry0, rw, rh],
+        &region,
+        top_local,
+        &smooth,
+        rp.edge_sigma_px,
+    )
+    .filter(|c| c.usable());
+    if let Some(cue) = &cue {
+        let r_min = ((top_local + 2.0 + 4.0 * rp.edge_sigma_px as f64)
+            .ceil()
+            .max(0.0) as usize)
+            .min(rhu);
+        let mut trimmed = region.clone();
+        for (i, v) in trimmed.iter_mut().enumerate().skip(r_min * rwu) {
+            if *v && cue.board_like(i) {
+                *v = false;
+            }
+        }
+        if trimmed[seed_i] {
+            keep_component(&mut trimmed, rwu, rhu, seed_i);
+            fill_holes_bool(&mut trimmed, rwu, rhu);
+            region = trimmed;
+        }
+    }
     if p.debug_images {
         let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
         draw::tint(&mut im, &region, [0, 120, 255], 0.3);
@@ -1718,17 +1879,51 @@ pub(crate) fn contour_robust(
         let c = q[0].round();
         nrm[1] > 0.5 && c >= 0.0 && (c as usize) < rwu && occluded_cols[c as usize]
     };
-    let (refined, measured) = refine_edges(
+    // Blur of a sharp edge after the smoothing: smoothing, a 0.5 px lens
+    // blur and the pixel box (1/12 px^2).
+    let model_sigma = ((rp.edge_sigma_px as f64).powi(2) + 0.25 + 1.0 / 12.0).sqrt();
+    let (mut refined, mut measured) = refine_edges(
         &smooth,
         &base,
         rp.edge_search_px,
         rp.offset_smoothing_px,
-        // Blur of a sharp edge after the smoothing: smoothing, a 0.5 px lens
-        // blur and the pixel box (1/12 px^2).
-        ((rp.edge_sigma_px as f64).powi(2) + 0.25 + 1.0 / 12.0).sqrt(),
+        model_sigma,
         &occluded,
     );
     let n = base.len();
+    // 6b. Where the luma has no usable step but the chroma feature has,
+    // the edge is placed on the chroma feature.
+    if let Some(cue) = &cue {
+        let normals = outward_normals(&base);
+        let need = chroma_edge_points(&smooth, cue, &base, &normals, model_sigma);
+        let skip: Vec<bool> = (0..n)
+            .map(|i| !need[i] || occluded(base[i], normals[i]))
+            .collect();
+        if skip.iter().any(|&s| !s) {
+            // Chroma offsets are noisier (a shadowed, dark board): smoothing
+            // adapts up to a quarter of the particle radius (~0.25 mm).
+            let (cp, cm) = refine_edges_skip(
+                &cue.feature,
+                &base,
+                rp.edge_search_px,
+                rp.offset_smoothing_px,
+                (0.25 * prad as f64).max(rp.offset_smoothing_px),
+                model_sigma,
+                &skip,
+            );
+            // Chroma points replace the luma ones; then the unmeasured runs
+            // are bridged again between the merged measured points.
+            for i in 0..n {
+                if need[i] {
+                    measured[i] = !skip[i] && cm[i];
+                    if measured[i] {
+                        refined[i] = cp[i];
+                    }
+                }
+            }
+            bridge_unmeasured(&mut refined, &measured);
+        }
+    }
     let top_zone = 2.0 + 2.0 * rp.edge_sigma_px as f64;
     let is_top: Vec<bool> = (0..n)
         .map(|i| {
@@ -1740,6 +1935,31 @@ pub(crate) fn contour_robust(
             (up && base[i][1] < top_local + 2.5) || base[i][1] < top_local + top_zone
         })
         .collect();
+    // Above the straight part of each wall, points that stand out of the
+    // wall line belong to what is glued on top (a glue layer overhanging the
+    // block, its blur), not to the block: they are dropped like the top, so
+    // the wall continues vertically to the top surface.
+    let mut is_top = is_top;
+    if let Some(walls) = fit_walls(
+        &PixelContour {
+            points: refined.clone(),
+        },
+        top_local,
+    ) {
+        for (k, wl) in walls.iter().enumerate() {
+            let sign = if k == 0 { -1.0 } else { 1.0 };
+            let tol = (3.0 * wl.rms_px).max(0.15);
+            let mid = 0.5 * (walls[0].col(wl.r0) + walls[1].col(wl.r0));
+            for (i, q) in refined.iter().enumerate() {
+                if q[1] < wl.rows[0]
+                    && (q[0] - mid) * sign > 0.0
+                    && (q[0] - wl.col(q[1])) * sign > tol
+                {
+                    is_top[i] = true;
+                }
+            }
+        }
+    }
     let closed = close_at_top(&refined, &is_top, top_local);
     let points: Vec<[f64; 2]> = closed
         .iter()

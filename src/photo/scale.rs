@@ -16,6 +16,9 @@ pub struct Scaled {
     pub top_y_px: f64,
     /// Column of the leftmost contour point (px) that maps to x = 0.
     pub x0_px: f64,
+    /// The fitted side walls [left, right] the scale came from; `None` when
+    /// the extreme contour points were used.
+    pub walls: Option<[WallLine; 2]>,
 }
 
 /// Scale a pixel contour to mm (Section 2.5.2): the two contour points with
@@ -23,6 +26,20 @@ pub struct Scaled {
 /// two black circles) are `length_mm` apart, so
 /// `px_per_mm = (col_max - col_min) / length_mm`; then
 /// `x = (col - col_min) / px_per_mm` and `y = (top_y - row) / px_per_mm`.
+///
+/// Choice (the paper takes the two extreme contour points as they are): the
+/// extreme columns are read off straight lines fitted to the two side walls
+/// ([`fit_walls`]), not off single contour points. A single point is where
+/// every local disturbance of the contour ends up: a shadow or the glue
+/// overhang at a top corner pulls one point several px outwards, and 5 px
+/// on a 1200 px block is 0.4 % of the scale, i.e. 0.05 mm at the bottom of
+/// an 11 mm block. A line fitted to the straight middle of each wall (robust
+/// least squares) is good to a small fraction of a pixel, and the extreme
+/// column of the wall is the line at the end of the wall's straight part
+/// where the line lies outermost (blocks lean a fraction of a degree, so
+/// the extreme point of Fig. 11a is where a fillet meets a wall). If a wall
+/// cannot be fitted (fewer than 10 wall points, e.g. a polygon without
+/// straight sides), the extreme points are used as the paper does.
 ///
 /// The top surface row is `top_y_px` when given (the paper's user-defined
 /// top, FORMATS.md `top_y_px`), else the topmost contour row: the contour
@@ -51,13 +68,6 @@ pub fn scale_to_mm(pixel: &PixelContour, length_mm: f64, top_y_px: Option<f64>) 
         cmax = cmax.max(p[0]);
         rmin = rmin.min(p[1]);
     }
-    let span = cmax - cmin;
-    if span.is_nan() || span <= 0.0 {
-        return Err(Error::stage(
-            "contour scaling",
-            "the contour has no horizontal extent",
-        ));
-    }
     if let Some(t) = top_y_px {
         if !t.is_finite() {
             return Err(Error::Argument {
@@ -67,14 +77,236 @@ pub fn scale_to_mm(pixel: &PixelContour, length_mm: f64, top_y_px: Option<f64>) 
             });
         }
     }
-    let px_per_mm = span / length_mm;
     let top = top_y_px.unwrap_or(rmin);
+    let walls = fit_walls(pixel, top);
+    if let Some([l, r]) = &walls {
+        cmin = l.extreme_col;
+        cmax = r.extreme_col;
+    }
+    let span = cmax - cmin;
+    if span.is_nan() || span <= 0.0 {
+        return Err(Error::stage(
+            "contour scaling",
+            "the contour has no horizontal extent",
+        ));
+    }
+    let px_per_mm = span / length_mm;
     Ok(Scaled {
         contour: pixel_to_mm(pixel, px_per_mm, cmin, top),
         px_per_mm,
         top_y_px: top,
         x0_px: cmin,
+        walls,
     })
+}
+
+/// A straight side wall fitted to contour points: `col = a + b (row - r0)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallLine {
+    /// Column at row `r0`, px.
+    pub a: f64,
+    /// Lean, px of column per px of row.
+    pub b: f64,
+    /// Reference row (middle of the fitted rows), px.
+    pub r0: f64,
+    /// Rows of the wall's straight part (where the contour stays on the line).
+    pub rows: [f64; 2],
+    /// Outermost column of the line over `rows`: the wall's extreme point.
+    pub extreme_col: f64,
+    /// Number of fitted points and their RMS residual, px.
+    pub points: usize,
+    pub rms_px: f64,
+}
+
+impl WallLine {
+    /// Column of the line at `row`.
+    pub fn col(&self, row: f64) -> f64 {
+        self.a + self.b * (row - self.r0)
+    }
+}
+
+/// Fit both side walls of a world-CCW pixel contour whose top surface is row
+/// `top` ([left, right]): the points whose outward normal is within 20 deg of
+/// horizontal and whose row lies between 20 % and 70 % of the block height
+/// below the top (the straight middle part: clear of the glue at the top,
+/// of the rounded corners and of a shadow at the bottom) are fitted by least
+/// squares, three times rejecting residuals above 3 x 1.4826 x their median
+/// absolute residual (at least 0.25 px); a wall is straight if the line
+/// keeps at least half of the candidates with an RMS residual of at most
+/// 1 px. The straight part then extends up and down from the fitted rows
+/// over the contour points of that side that lie within `max(3 rms, 0.15)`
+/// px of the line, as long as consecutive ones are at most 3 rows apart. Hand-written (a few dozen lines of robust
+/// regression; no crate needed). `None` if a wall has fewer than 10 points
+/// or they span less than a tenth of the block height.
+pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
+    let p = &pixel.points;
+    let n = p.len();
+    if n < 20 {
+        return None;
+    }
+    let bottom = p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
+    let hgt = bottom - top;
+    if !(hgt > 10.0) {
+        return None;
+    }
+    let cmid = 0.5
+        * (p.iter().map(|q| q[0]).fold(f64::INFINITY, f64::min)
+            + p.iter().map(|q| q[0]).fold(f64::NEG_INFINITY, f64::max));
+    // Outward normal x component (world-CCW contour, image coordinates),
+    // from the chord over +-3 vertices.
+    let nx: Vec<f64> = (0..n)
+        .map(|i| {
+            let a = p[(i + n - 3) % n];
+            let b = p[(i + 3) % n];
+            let (tc, tr) = (b[0] - a[0], b[1] - a[1]);
+            -tr / (tc * tc + tr * tr).sqrt().max(1e-12)
+        })
+        .collect();
+    let cos20 = 20f64.to_radians().cos();
+    let (r_lo, r_hi) = (top + 0.2 * hgt, top + 0.7 * hgt);
+    let mut out = Vec::with_capacity(2);
+    for sign in [-1.0, 1.0] {
+        let side = |i: usize| (p[i][0] - cmid) * sign > 0.0;
+        let mut pts: Vec<[f64; 2]> = (0..n)
+            .filter(|&i| side(i) && nx[i] * sign > cos20 && p[i][1] >= r_lo && p[i][1] <= r_hi)
+            .map(|i| p[i])
+            .collect();
+        if pts.len() < 10 {
+            return None;
+        }
+        let candidates = pts.len();
+        let r0 = pts.iter().map(|q| q[1]).sum::<f64>() / pts.len() as f64;
+        let (mut a, mut b) = (0.0, 0.0);
+        for _ in 0..4 {
+            let m = pts.len() as f64;
+            let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+            for q in &pts {
+                let x = q[1] - r0;
+                sx += x;
+                sy += q[0];
+                sxx += x * x;
+                sxy += x * q[0];
+            }
+            let den = m * sxx - sx * sx;
+            if den.abs() < 1e-9 {
+                return None;
+            }
+            b = (m * sxy - sx * sy) / den;
+            a = (sy - b * sx) / m;
+            let mut res: Vec<f64> = pts
+                .iter()
+                .map(|q| (q[0] - a - b * (q[1] - r0)).abs())
+                .collect();
+            res.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+            let lim = (3.0 * 1.4826 * res[res.len() / 2]).max(0.25);
+            let kept: Vec<[f64; 2]> = pts
+                .iter()
+                .copied()
+                .filter(|q| (q[0] - a - b * (q[1] - r0)).abs() <= lim)
+                .collect();
+            if kept.len() < 10 {
+                return None;
+            }
+            pts = kept;
+        }
+        let m = pts.len();
+        let rms = (pts
+            .iter()
+            .map(|q| (q[0] - a - b * (q[1] - r0)).powi(2))
+            .sum::<f64>()
+            / m as f64)
+            .sqrt();
+        let (fr0, fr1) = pts
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |acc, q| {
+                (acc.0.min(q[1]), acc.1.max(q[1]))
+            });
+        // Straight: the line keeps most candidates and fits them to a pixel
+        // (a round side, e.g. a disc, does neither).
+        if fr1 - fr0 < 0.1 * hgt || 2 * m < candidates || rms > 1.0 {
+            return None;
+        }
+        // Straight part: rows of this side's points on the line, grown from
+        // the fitted rows while the gaps stay small.
+        let tol = (3.0 * rms).max(0.15);
+        let mut on: Vec<f64> = (0..n)
+            .filter(|&i| side(i) && (p[i][0] - a - b * (p[i][1] - r0)).abs() <= tol)
+            .map(|i| p[i][1])
+            .collect();
+        on.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+        let (mut lo, mut hi) = (fr0, fr1);
+        let start = on.partition_point(|&r| r < fr0);
+        for k in (0..start).rev() {
+            if lo - on[k] > 3.0 {
+                break;
+            }
+            lo = lo.min(on[k]);
+        }
+        for &r in on.iter().skip(on.partition_point(|&r| r <= fr1)) {
+            if r - hi > 3.0 {
+                break;
+            }
+            hi = hi.max(r);
+        }
+        let line = |r: f64| a + b * (r - r0);
+        // The outer end of the straight part, and there the row where the
+        // contour leaves the line: beyond a tangent point a rounded corner
+        // of radius R falls behind the line by d = s^2 / (2 R) at a distance
+        // s, so sqrt(d) is linear in the row; a least-squares line through
+        // the points with 0.3 <= d <= 3 px gives the tangent row where it
+        // crosses zero (taking the end of the tolerance band instead would
+        // overshoot by sqrt(2 R tol) rows, a tenth of a px of column on a
+        // leaning wall).
+        let outer_low = (line(hi) - line(lo)) * sign >= 0.0;
+        let (end, dirn) = if outer_low { (fr1, 1.0) } else { (fr0, -1.0) };
+        let (mut n_t, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut s_max = 0f64;
+        for q in p {
+            let s_i = (q[1] - end) * dirn;
+            let d_i = (line(q[1]) - q[0]) * sign;
+            if (q[0] - cmid) * sign > 0.0
+                && s_i > 0.0
+                && s_i < 0.25 * hgt
+                && (0.3..=3.0).contains(&d_i)
+            {
+                let y = d_i.sqrt();
+                n_t += 1.0;
+                sx += s_i;
+                sy += y;
+                sxx += s_i * s_i;
+                sxy += s_i * y;
+                s_max = s_max.max(s_i);
+            }
+        }
+        let tangent = if n_t >= 5.0 {
+            let den = n_t * sxx - sx * sx;
+            let slope = if den.abs() > 1e-9 {
+                (n_t * sxy - sx * sy) / den
+            } else {
+                0.0
+            };
+            let icpt = (sy - slope * sx) / n_t;
+            let s_t = -icpt / slope;
+            (slope > 0.0 && (0.0..=s_max).contains(&s_t)).then(|| end + dirn * s_t)
+        } else {
+            None
+        };
+        let extreme_col = match tangent {
+            Some(rt) => line(rt),
+            None if sign < 0.0 => line(lo).min(line(hi)),
+            None => line(lo).max(line(hi)),
+        };
+        out.push(WallLine {
+            a,
+            b,
+            r0,
+            rows: [lo, hi],
+            extreme_col,
+            points: m,
+            rms_px: rms,
+        });
+    }
+    Some([out[0], out[1]])
 }
 
 /// Apply a known scale and origin (Section 2.5.2):
@@ -129,6 +361,121 @@ mod tests {
         let c = pixel_to_mm(&rect_px(), 10.0, 0.0, 0.0);
         assert!(c.points.contains(&[10.0, -5.0]));
         assert!(c.signed_area() > 0.0);
+    }
+
+    /// Dense world-CCW outline: walls leaning outwards by `lean` px per px
+    /// of row from row 50 (top) to the fillet row 230, bottom fillets of
+    /// radius 20 px, bottom at row 250; `bulge` pushes the points outwards.
+    fn leaning_block(bulge: &dyn Fn([f64; 2]) -> f64) -> (PixelContour, f64, f64) {
+        let lean = 0.01;
+        let (top, rf, rad) = (50.0, 230.0, 20.0);
+        let left = |r: f64| 100.0 - lean * (r - top);
+        let right = |r: f64| 700.0 + lean * (r - top);
+        let mut pts = Vec::new();
+        let mut r = top;
+        while r < rf {
+            pts.push([left(r), r]);
+            r += 1.0;
+        }
+        let (cl, cr) = (left(rf) + rad, right(rf) - rad);
+        for k in 0..=30 {
+            let a = std::f64::consts::FRAC_PI_2 * k as f64 / 30.0;
+            pts.push([cl - rad * a.cos(), rf + rad * a.sin()]);
+        }
+        let mut c = cl + 1.0;
+        while c < cr {
+            pts.push([c, rf + rad]);
+            c += 1.0;
+        }
+        for k in 0..=30 {
+            let a = std::f64::consts::FRAC_PI_2 * k as f64 / 30.0;
+            pts.push([cr + rad * a.sin(), rf + rad * a.cos()]);
+        }
+        let mut r = rf - 1.0;
+        while r > top {
+            pts.push([right(r), r]);
+            r -= 1.0;
+        }
+        let mut c = right(top);
+        while c > left(top) + 1.0 {
+            pts.push([c, top]);
+            c -= 1.0;
+        }
+        let mid = 400.0;
+        let pts = pts
+            .into_iter()
+            .map(|p| {
+                let b = bulge(p);
+                [p[0] + if p[0] < mid { -b } else { b }, p[1]]
+            })
+            .collect();
+        (PixelContour { points: pts }, left(rf), right(rf))
+    }
+
+    #[test]
+    fn wall_lines_give_the_extreme_points_despite_leaks_at_corners() {
+        // Clean outline: the scale from the wall lines matches the extreme
+        // points to a twentieth of a pixel.
+        let (clean, l, r) = leaning_block(&|_| 0.0);
+        assert!(clean.signed_area_world() > 0.0);
+        let s = scale_to_mm(&clean, 30.0, Some(50.0)).unwrap();
+        let w = s.walls.expect("walls fitted");
+        assert!((w[0].b + 0.01).abs() < 1e-6 && (w[1].b - 0.01).abs() < 1e-6);
+        assert!(
+            (w[0].extreme_col - l).abs() < 0.05,
+            "{} vs {l}",
+            w[0].extreme_col
+        );
+        assert!(
+            (w[1].extreme_col - r).abs() < 0.05,
+            "{} vs {r}",
+            w[1].extreme_col
+        );
+        assert!((s.px_per_mm - (r - l) / 30.0).abs() < 0.1 / 30.0);
+        // A glue overhang at the top corners (8 px out over 6 rows) and a
+        // shadow at the bottom (fillets pulled 5 px outwards): the extreme
+        // points would be off by 13 px of span, the wall lines are not.
+        let leak = |p: [f64; 2]| {
+            if p[1] < 56.0 {
+                8.0
+            } else if p[1] > 236.0 && p[1] < 249.0 {
+                5.0
+            } else {
+                0.0
+            }
+        };
+        let (leaky, _, _) = leaning_block(&leak);
+        let s2 = scale_to_mm(&leaky, 30.0, Some(50.0)).unwrap();
+        assert!(
+            (s2.px_per_mm - s.px_per_mm).abs() * 30.0 < 0.1,
+            "span {} vs {}",
+            s2.px_per_mm * 30.0,
+            s.px_per_mm * 30.0
+        );
+        assert!((s2.x0_px - l).abs() < 0.1);
+        let naive = leaky
+            .points
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::NEG_INFINITY, f64::max)
+            - leaky
+                .points
+                .iter()
+                .map(|p| p[0])
+                .fold(f64::INFINITY, f64::min);
+        assert!(naive - (r - l) > 12.0, "{naive}");
+        // No straight walls (a disc): the extreme points are used.
+        let disc = PixelContour::new(
+            (0..400)
+                .map(|k| {
+                    let t = k as f64 / 400.0 * std::f64::consts::TAU;
+                    [200.0 + 90.0 * t.cos(), 200.0 - 90.0 * t.sin()]
+                })
+                .collect(),
+        );
+        let sd = scale_to_mm(&disc, 18.0, None).unwrap();
+        assert!(sd.walls.is_none());
+        assert!((sd.px_per_mm - 10.0).abs() < 1e-9);
     }
 
     #[test]
