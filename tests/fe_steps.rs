@@ -44,8 +44,9 @@ fn unworn_run() -> &'static Simulation {
 
 /// Fig. 17a: the unworn block's leading edge folded in the paper's commercial
 /// code and aborted it. Here every free node is a contact candidate, so the
-/// side face that the sand paper reaches first (max x, since the counter
-/// surface moves in −x) rolls onto the counter surface and the run completes.
+/// side face that the sand paper reaches first (the `leading` set, min x for
+/// `QuadMesh::rectangle`: the counter surface moves in +x) rolls onto the
+/// counter surface and the run completes.
 /// Expected: all five steps complete, and at least one side node above the
 /// bottom corner carries normal force at the end (side contact happened).
 /// If the run fails, the error must name an element or a step and time.
@@ -83,6 +84,66 @@ fn unworn_25x9_block_completes_five_steps_with_side_contact() {
         );
     }
     assert!(!side_contact.is_empty(), "no side node came into contact");
+    let lead = m.node_set("leading").unwrap();
+    assert!(
+        side_contact.iter().all(|(n, _)| lead.contains(n)),
+        "side contact off the leading face: {side_contact:?}"
+    );
+}
+
+/// Goal: the sliding direction and the friction moment. The rectangle's
+/// `leading` set is at min x, so the counter surface moves in +x (d = +1)
+/// and in sliding the friction force on the block points the same way
+/// (Σ T_i > 0, the surface drags the bottom along). With the glued top, this
+/// force makes a moment that the contact pressure balances by pressing the
+/// leading side into the surface (Fig. 17a: the pressure peak at the
+/// leading edge). Expected, at every increment over the last 10 % of the
+/// abrasive track: the normal force carried within 3 mm of the leading end
+/// (bottom and side nodes, reference x < 3 mm) exceeds that within 3 mm of
+/// the trailing end at least twice, and the node with the largest normal
+/// force lies within those 3 mm of the leading end.
+#[test]
+fn friction_moment_raises_the_pressure_at_the_leading_edge() {
+    let sim = unworn_run();
+    assert!(sim.failure.is_none(), "{:?}", sim.failure);
+    assert_eq!(sim.sliding_direction, 1.0);
+    let m = mesh();
+    let x_ref = |n: usize| m.nodes[n][0];
+    let t_end = sim.state.time_s;
+    let mut n_checked = 0usize;
+    let mut xs_prev = f64::NEG_INFINITY;
+    for inc in sim
+        .history
+        .increments
+        .iter()
+        .filter(|i| i.step == 4 && i.time_s >= t_end - 0.2)
+    {
+        assert!(inc.xs_mm > xs_prev, "the surface must move in +x");
+        xs_prev = inc.xs_mm;
+        let tx: f64 = inc.nodes.iter().map(|n| n.tangential_force_n).sum();
+        assert!(tx > 0.0 && (tx - inc.tangential_force_n).abs() < 1e-9 * tx);
+        let near = |lo: f64, hi: f64| -> f64 {
+            inc.nodes
+                .iter()
+                .filter(|n| (lo..hi).contains(&x_ref(n.node)))
+                .map(|n| n.normal_force_n)
+                .sum()
+        };
+        let (f_lead, f_trail) = (near(0.0, 3.0), near(27.0 + 1e-9, 30.1));
+        let peak = inc
+            .nodes
+            .iter()
+            .max_by(|a, b| a.normal_force_n.total_cmp(&b.normal_force_n))
+            .unwrap();
+        println!(
+            "t = {:.4} s: x_s = {:.2} mm, Σ T = {tx:.3} N/mm; normal force within 3 mm of the leading end {f_lead:.3} N/mm, of the trailing end {f_trail:.3} N/mm; largest nodal force {:.3} N/mm at reference x = {:.2} mm",
+            inc.time_s, inc.xs_mm, peak.normal_force_n, x_ref(peak.node)
+        );
+        assert!(f_lead > 2.0 * f_trail, "{f_lead} vs {f_trail}");
+        assert!(x_ref(peak.node) < 3.0);
+        n_checked += 1;
+    }
+    assert!(n_checked > 0);
 }
 
 /// Steady sliding: over the last 10 % of the abrasive track the effective

@@ -47,6 +47,9 @@ pub enum FeError {
     /// The mesh has no contact candidate nodes.
     #[error("mesh has no contact set: node set '{set}' is missing or empty (the solver needs the free boundary nodes as contact candidates)")]
     NoContactSet { set: String },
+    /// The sliding direction cannot be taken from the mesh's side node sets.
+    #[error("cannot take the sliding direction from the mesh: {reason} (the counter surface moves from the node set 'leading' towards 'trailing'; `treadwear mesh` writes both)")]
+    NoSlidingDirection { reason: String },
     /// A model or parameter value is out of range.
     #[error("invalid value {name} = {value}: {reason}")]
     Invalid {
@@ -171,6 +174,40 @@ impl<'a> Model<'a> {
         })
     }
 
+    /// Sign d = ±1 of the counter surface's motion along x: from the side
+    /// node set `leading` towards `trailing`, d = sign(x̄_trailing − x̄_leading)
+    /// with x̄ the mean reference x of a set.
+    ///
+    /// Convention (README "Conventions"): the leading edge is the side face
+    /// that the counter surface reaches first; surface material enters the
+    /// contact there and leaves it at the trailing edge. It is a property of
+    /// the mesh, not a separate flag: a mesh with `leading` at min x (our
+    /// photos, `QuadMesh::rectangle`) slides with d = +1, the paper's
+    /// orientation (leading edge at max x, Sec. 3.3.1, Fig. 18) gives d = −1,
+    /// the "negative x-direction" of Table 4 (Sec. 3.3.1).
+    pub fn sliding_direction(&self) -> Result<f64, FeError> {
+        let mean_x = |name: &str| -> Result<f64, FeError> {
+            let set = self
+                .mesh
+                .node_set(name)
+                .filter(|s| !s.is_empty())
+                .ok_or_else(|| FeError::NoSlidingDirection {
+                    reason: format!("node set '{name}' is missing or empty"),
+                })?;
+            Ok(set.iter().map(|&n| self.mesh.nodes[n][0]).sum::<f64>() / set.len() as f64)
+        };
+        let (xl, xt) = (mean_x("leading")?, mean_x("trailing")?);
+        let scale = (self.mesh.area() / self.mesh.elements.len().max(1) as f64).sqrt();
+        if !((xt - xl).abs() > 1e-9 * scale) {
+            return Err(FeError::NoSlidingDirection {
+                reason: format!(
+                    "the node sets 'leading' (mean x {xl} mm) and 'trailing' (mean x {xt} mm) are not on opposite sides"
+                ),
+            });
+        }
+        Ok((xt - xl).signum())
+    }
+
     /// Length of the top (glued) face: A of F = p·A in 2D (mm).
     pub fn top_length(&self) -> f64 {
         let top = self.mesh.node_set("top").unwrap_or(&[]);
@@ -198,7 +235,9 @@ pub struct StepSummary {
     pub newton_iterations: usize,
     /// Total normal force at the end (N per mm width).
     pub normal_force_n: f64,
-    /// Total friction force at the end (N per mm width).
+    /// Friction force at the end, F_T = d·Σ T_i: on the block along the
+    /// counter surface's direction of motion d·x (N per mm width; positive
+    /// in sliding, see [`IncrementRecord::tangential_force_n`]).
     pub tangential_force_n: f64,
     /// Upward displacement of the bottom centre node (mm).
     pub compression_mm: f64,
@@ -225,6 +264,9 @@ pub struct Simulation {
     pub failure: Option<FeError>,
     /// Bottom centre node used for `compression_mm`.
     pub centre_node: usize,
+    /// Direction d = ±1 of the counter surface's motion along x
+    /// ([`Model::sliding_direction`]).
+    pub sliding_direction: f64,
 }
 
 enum Attempt {
@@ -263,6 +305,8 @@ pub struct Solver<'a> {
     cands: Vec<Cand>,
     nh: usize,
     f_scale: f64,
+    /// d = ±1: the counter surface moves in d·x ([`Model::sliding_direction`]).
+    direction: f64,
 }
 
 const NONE: usize = usize::MAX;
@@ -276,6 +320,7 @@ impl<'a> Solver<'a> {
         if model.candidates.is_empty() {
             return Err(FeError::NoContactSet { set: "free".into() });
         }
+        let direction = model.sliding_direction()?;
         if params.penalty_mpa_per_mm.is_nan() || params.penalty_mpa_per_mm <= 0.0 {
             return Err(FeError::Invalid {
                 name: "penalty_mpa_per_mm".into(),
@@ -424,12 +469,19 @@ impl<'a> Solver<'a> {
             cands,
             nh,
             f_scale,
+            direction,
         })
     }
 
     /// Number of equations.
     pub fn n_equations(&self) -> usize {
         self.pattern.n
+    }
+
+    /// d = ±1: the counter surface moves in d·x, from the mesh's `leading`
+    /// towards its `trailing` side ([`Model::sliding_direction`]).
+    pub fn sliding_direction(&self) -> f64 {
+        self.direction
     }
 
     /// Initial state: undeformed, relaxed, counter surface touching the lowest candidate.
@@ -624,7 +676,8 @@ impl<'a> Solver<'a> {
         newton_total: &mut usize,
     ) -> Result<Increment, Attempt> {
         let mesh = self.model.mesh;
-        let xs = step_start.xs + step.x_shift(tau);
+        // Step motions are along the sliding direction (leading -> trailing).
+        let xs = step_start.xs + self.direction * step.x_shift(tau);
         let mu = step.mu_at(tau);
         let frac = if step.duration_s > 0.0 {
             tau / step.duration_s
@@ -943,7 +996,8 @@ impl<'a> Solver<'a> {
             }
             let press = if acur > 0.0 { r.n / acur } else { 0.0 };
             pressure[c.node] = press;
-            ft -= r.t;
+            // F_T: friction on the block along the surface's motion (d·x).
+            ft += self.direction * r.t;
             fn_ += r.n;
             fm += m;
             recs.push(ContactNodeRecord {
@@ -1176,6 +1230,7 @@ impl<'a> Solver<'a> {
             state,
             failure,
             centre_node: centre,
+            sliding_direction: self.direction,
         }
     }
 

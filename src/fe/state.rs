@@ -13,7 +13,8 @@ pub struct State {
     pub u: Vec<f64>,
     /// Counter-surface height (mm).
     pub ys: f64,
-    /// Counter-surface horizontal position (mm; moves in −x).
+    /// Counter-surface horizontal position (mm; moves in d·x, from the
+    /// mesh's `leading` towards its `trailing` side, d = ±1).
     pub xs: f64,
     /// Material history, `n_gauss * history_len` values per element.
     pub history: Vec<f64>,
@@ -63,7 +64,7 @@ pub struct IncrementRecord {
     pub time_s: f64,
     /// Increment size (s).
     pub dt_s: f64,
-    /// Counter-surface horizontal position (mm).
+    /// Counter-surface horizontal position (mm; moves in d·x).
     pub xs_mm: f64,
     /// Counter-surface height (mm).
     pub ys_mm: f64,
@@ -71,8 +72,11 @@ pub struct IncrementRecord {
     pub mu: f64,
     /// Total normal force F_N = Σ N_i (N per mm).
     pub normal_force_n: f64,
-    /// Total friction force on the counter surface F_T = −Σ T_i (N per mm;
-    /// positive opposes the surface's motion in −x).
+    /// Friction force F_T = d·Σ T_i (N per mm): the x-forces T_i on the
+    /// block projected on the counter surface's direction of motion d·x
+    /// (d = ±1, [`crate::fe::Model::sliding_direction`]). In sliding it is
+    /// positive: the surface drags the block along and the block's friction
+    /// opposes the surface's motion. The x-component on the block is d·F_T.
     pub tangential_force_n: f64,
     /// Effective friction coefficient F_T / F_N.
     pub effective_mu: f64,

@@ -2,8 +2,16 @@
 //!
 //! A [`Step`] prescribes, as functions of the step time τ ∈ [0, duration],
 //! the counter surface's vertical control (position or force), its horizontal
-//! position x_s(τ) = x0 + v0 τ + a τ²/2 and the friction coefficient
+//! position x_s(τ) = x0 + d (v0 τ + a τ²/2) and the friction coefficient
 //! μ(τ), linear from `mu.0` to `mu.1`.
+//!
+//! **Direction.** v0 and a are taken along the sliding direction d = ±1,
+//! which the solver derives from the mesh ([`crate::fe::Model::sliding_direction`]):
+//! the counter surface moves from the block's leading side towards its
+//! trailing side, so surface material enters the contact at the leading edge.
+//! Table 4's "negative x-direction" is d = −1, the paper's figures having the
+//! leading edge at max x (Sec. 3.3.1, Fig. 18: "leading edge (23 mm < x < 25 mm)");
+//! our photos and meshes usually have it at min x, so there d = +1.
 //!
 //! Choices where Table 4 leaves room (stated and tested):
 //! * Step 1 (contact): the counter surface starts touching the lowest bottom
@@ -41,9 +49,10 @@ pub struct Step {
     pub duration_s: f64,
     /// Vertical control.
     pub vertical: Vertical,
-    /// Counter-surface velocity at the step start (mm/s, x).
+    /// Counter-surface velocity at the step start (mm/s, along the sliding
+    /// direction: positive from leading to trailing).
     pub v0_mm_s: f64,
-    /// Counter-surface acceleration (mm/s², x).
+    /// Counter-surface acceleration (mm/s², along the sliding direction).
     pub a_mm_s2: f64,
     /// Friction coefficient at step start and after `mu_ramp_s` (linear in between).
     pub mu: (f64, f64),
@@ -54,7 +63,8 @@ pub struct Step {
 }
 
 impl Step {
-    /// Horizontal displacement of the counter surface during the step at τ.
+    /// Displacement of the counter surface along the sliding direction during
+    /// the step at τ (the solver moves it by d times this in x).
     pub fn x_shift(&self, tau: f64) -> f64 {
         self.v0_mm_s * tau + 0.5 * self.a_mm_s2 * tau * tau
     }
@@ -108,7 +118,10 @@ pub const STEP_NAMES: [&str; 5] = [
 ];
 
 impl TestProgram {
-    /// The five steps of Table 4. The counter surface moves in −x.
+    /// The five steps of Table 4. Speeds and the acceleration are positive:
+    /// the counter surface moves along the sliding direction (leading ->
+    /// trailing; d·x with the d of the mesh, Table 4's −x for the paper's
+    /// orientation).
     /// If the ramp distance v²/2a exceeds L_alu, Step 4 is dropped (zero
     /// length) and the ramp ends at speed v all the same.
     pub fn steps(&self) -> Vec<Step> {
@@ -145,7 +158,7 @@ impl TestProgram {
                 duration_s: t_ramp,
                 vertical: Vertical::Force { n: f },
                 v0_mm_s: 0.0,
-                a_mm_s2: -a,
+                a_mm_s2: a,
                 mu: (0.0, self.mu_alu),
                 mu_ramp_s: t_ramp,
                 first_increment: 0.1,
@@ -156,7 +169,7 @@ impl TestProgram {
                 name: STEP_NAMES[3].into(),
                 duration_s: l_alu / v,
                 vertical: Vertical::Force { n: f },
-                v0_mm_s: -v,
+                v0_mm_s: v,
                 a_mm_s2: 0.0,
                 mu: (self.mu_alu, self.mu_alu),
                 mu_ramp_s: 0.0,
@@ -167,7 +180,7 @@ impl TestProgram {
             name: STEP_NAMES[4].into(),
             duration_s: self.abrasive_track_mm / v,
             vertical: Vertical::Force { n: f },
-            v0_mm_s: -v,
+            v0_mm_s: v,
             a_mm_s2: 0.0,
             mu: (self.mu_alu, self.mu_sp),
             mu_ramp_s: self.mu_transition_mm.max(0.0) / v,
@@ -200,7 +213,7 @@ mod tests {
         let s = p.steps();
         assert_eq!(s.len(), 5);
         // ramp + aluminium = L_alu, sand paper = L_sp
-        let d: Vec<f64> = s.iter().map(|st| -st.x_shift(st.duration_s)).collect();
+        let d: Vec<f64> = s.iter().map(|st| st.x_shift(st.duration_s)).collect();
         assert!((d[2] + d[3] - 100.0).abs() < 1e-9);
         assert!((d[4] - 200.0).abs() < 1e-9);
         assert!((s[2].duration_s - 100.0 / 49050.0).abs() < 1e-15);

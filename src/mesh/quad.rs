@@ -8,8 +8,10 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 /// Node sets used by the solver (names are fixed):
 /// `top` (glued to the mount), `bottom` (contact surface), `leading`,
 /// `trailing` (the two sides), `free` (all boundary nodes not in `top`).
-/// Leading is the side at min x (the counter surface moves in -x, so the
-/// block's leading edge relative to the sand paper is at min x).
+/// The leading edge is the side the counter surface reaches first: the FE
+/// solver moves the surface from `leading` towards `trailing`. Meshes are
+/// built with `leading` at min x (our photos); see
+/// [`QuadMesh::swap_leading_trailing`] for blocks photographed the other way.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadMesh {
     /// Node coordinates (x_mm, y_mm).
@@ -86,6 +88,23 @@ impl QuadMesh {
         self.node_sets.get(name).map(|v| v.as_slice())
     }
 
+    /// Exchange the names of the side node sets `leading` and `trailing`
+    /// (nodes and elements are unchanged). The leading edge is the side the
+    /// counter surface reaches first (README "Conventions"); the FE solver
+    /// moves the surface from `leading` towards `trailing`, so this turns the
+    /// sliding direction of the mesh around. A missing set stays missing
+    /// under the other name.
+    pub fn swap_leading_trailing(&mut self) {
+        let lead = self.node_sets.remove("leading");
+        let trail = self.node_sets.remove("trailing");
+        if let Some(t) = trail {
+            self.node_sets.insert("leading".to_string(), t);
+        }
+        if let Some(l) = lead {
+            self.node_sets.insert("trailing".to_string(), l);
+        }
+    }
+
     /// Boundary edges as `(element, local face)`: face `k` joins element nodes
     /// `k` and `k + 1` (mod 4), i.e. Abaqus face `S{k+1}`; an edge is on the
     /// boundary when no other element shares it.
@@ -144,5 +163,25 @@ mod tests {
             .iter()
             .all(|&n| m.nodes[n][1] == 0.0));
         assert_eq!(m.node_set("free").unwrap().len(), 26 + 2 * 8);
+    }
+
+    #[test]
+    fn swap_leading_trailing_exchanges_the_side_sets_only() {
+        let m = QuadMesh::rectangle(30.0, 11.245, 25, 9);
+        let mut s = m.clone();
+        s.swap_leading_trailing();
+        assert_eq!(s.node_set("leading"), m.node_set("trailing"));
+        assert_eq!(s.node_set("trailing"), m.node_set("leading"));
+        assert!(s
+            .node_set("leading")
+            .unwrap()
+            .iter()
+            .all(|&n| s.nodes[n][0] == 30.0));
+        assert_eq!((&s.nodes, &s.elements), (&m.nodes, &m.elements));
+        for k in ["top", "bottom", "free"] {
+            assert_eq!(s.node_set(k), m.node_set(k));
+        }
+        s.swap_leading_trailing();
+        assert_eq!(s, m);
     }
 }
