@@ -3,6 +3,7 @@
 mod bspline;
 mod contour;
 mod error;
+pub mod orient;
 mod seed;
 mod validate;
 
