@@ -11,7 +11,10 @@ fn bin() -> &'static str {
 /// Reference: the sample's `truth.json` (exact side-profile mass loss) and the
 /// campaign's friction table. Tolerances: photo-derived mass loss within 3 %
 /// (issue acceptance for photos without stuck particles); steady sliding
-/// F_T/F_N within 1 % of the interpolated mu_sp.
+/// F_T/F_N within 1 % of the interpolated mu_sp, F_T being the friction force
+/// on the block along the counter surface's motion (positive in sliding).
+/// The sample's leading edge is at min x (generator's construction): the
+/// demo detects it from the measured contour and slides in +x.
 #[test]
 fn demo_on_bundled_sample_matches_truth() {
     let out = std::env::temp_dir().join(format!("tw-demo-{}", std::process::id()));
@@ -45,6 +48,10 @@ fn demo_on_bundled_sample_matches_truth() {
     );
     assert!(s["mesh"]["min_scaled_jacobian"].as_f64().unwrap() >= 0.5);
     assert_eq!(s["simulation"]["status"], "completed");
+    assert_eq!(s["mesh"]["leading"]["side"], "min-x");
+    assert_eq!(s["mesh"]["leading"]["detection"]["leading"], "min-x");
+    assert_eq!(s["simulation"]["leading_edge"], "min-x");
+    assert_eq!(s["simulation"]["sliding_direction"], "+x");
     let last = s["simulation"]["steps"].as_array().unwrap().last().unwrap();
     let ratio =
         last["tangential_force_n"].as_f64().unwrap() / last["normal_force_n"].as_f64().unwrap();

@@ -100,3 +100,130 @@ fn simulate_rejects_bad_input_with_exit_code_2_and_writes_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("mesh.inp"));
 }
+
+/// The leading edge from the contour through `treadwear mesh --leading auto`
+/// to the solver's sliding direction. The bundled sample's pre-conditioned
+/// outline (truth.json, leading edge at min x by construction) and its
+/// mirror image (x -> x_max - x: leading edge at max x) are meshed with the
+/// default `--leading auto`; the unworn `--block` rectangle is symmetric and
+/// falls back to min x with a note; `--leading max-x` overrides. Expected:
+/// mesh.json names the side, the LEADING node set lies on it, and
+/// `simulate` (through the ramp, with friction) moves the counter surface
+/// from it towards the other side ("+x" / "-x") with F_T > 0 along that motion.
+#[test]
+fn leading_edge_from_the_contour_sets_the_sliding_direction() {
+    let dir = std::env::temp_dir().join(format!("tw-cli-lead-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let truth: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string("samples/lab-a/tests/p1.2-v100/truth.json").unwrap(),
+    )
+    .unwrap();
+    let pts: Vec<[f64; 2]> = truth["before_contour_mm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    let xmax = pts.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+    let csv = |f: &dyn Fn(f64) -> f64| {
+        let mut s = String::from("x_mm,y_mm\n");
+        for p in &pts {
+            s.push_str(&format!("{},{}\n", f(p[0]), p[1]));
+        }
+        s
+    };
+    std::fs::write(dir.join("orig.csv"), csv(&|x| x)).unwrap();
+    std::fs::write(dir.join("mirror.csv"), csv(&|x| xmax - x)).unwrap();
+    let cases: [(&str, Vec<&str>, &str, &str, &str); 4] = [
+        ("orig", vec!["orig.csv"], "min-x", "+x", "detected"),
+        ("mirror", vec!["mirror.csv"], "max-x", "-x", "detected"),
+        (
+            "block",
+            vec!["--block", "30x11.245"],
+            "min-x",
+            "+x",
+            "default",
+        ),
+        (
+            "override",
+            vec!["orig.csv", "--leading", "max-x"],
+            "max-x",
+            "-x",
+            "given by --leading max-x",
+        ),
+    ];
+    for (name, args, side, direction, why) in cases {
+        let mesh_dir = dir.join(format!("mesh-{name}"));
+        let o = bin()
+            .current_dir(&dir)
+            .arg("mesh")
+            .args(&args)
+            .args(["--nx", "20", "--ny", "6", "--out"])
+            .arg(&mesh_dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains(&format!("leading edge at {side}")) && stdout.contains(why),
+            "{name}: {stdout}"
+        );
+        let mj: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(mesh_dir.join("mesh.json")).unwrap())
+                .unwrap();
+        assert_eq!(mj["leading"]["side"], side, "{name}");
+        let sim_dir = dir.join(format!("sim-{name}"));
+        let o = bin()
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["simulate", "--mesh"])
+            .arg(mesh_dir.join("mesh.inp"))
+            .args([
+                "--campaign",
+                "samples/lab-a",
+                "--pressure",
+                "1.2",
+                "--velocity",
+                "100",
+                "--steps",
+                "ramping",
+                "--no-frames",
+                "--out",
+            ])
+            .arg(&sim_dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            String::from_utf8_lossy(&o.stdout)
+                .contains(&format!("the counter surface moves in {direction}")),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(sim_dir.join("result.json")).unwrap())
+                .unwrap();
+        assert_eq!(r["leading_edge"], side, "{name}");
+        assert_eq!(r["sliding_direction"], direction, "{name}");
+        let ramp = &r["steps"][2];
+        assert_eq!(ramp["name"], "ramping");
+        assert!(ramp["tangential_force_n"].as_f64().unwrap() > 0.0, "{name}");
+        // the LEADING set of the mesh file lies on the named side
+        let inp = std::fs::read_to_string(mesh_dir.join("mesh.inp")).unwrap();
+        let mesh = treadwear::mesh::read_inp(&inp, &mesh_dir.join("mesh.inp")).unwrap();
+        assert_eq!(
+            treadwear::pipeline::simulate::leading_side(&mesh).map(|s| s.name()),
+            Some(side),
+            "{name}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,7 @@
 //! `treadwear demo`: the main job on the bundled sample.
 
 use crate::error::Result;
+use crate::geometry::orient::LeadingOption;
 use crate::pipeline::demo::{run_demo, DemoJob};
 use std::path::PathBuf;
 
@@ -19,6 +20,10 @@ pub struct Args {
     /// Elements through the height.
     #[arg(long, default_value_t = 8)]
     pub ny: usize,
+    /// Leading edge of the pre-conditioned block: auto = the more worn end
+    /// of its contour (min-x when not clearly asymmetric), or min-x / max-x.
+    #[arg(long, default_value = "auto", value_parser = super::mesh::parse_leading)]
+    pub leading: LeadingOption,
     /// Output folder.
     #[arg(long, default_value = "out/demo")]
     pub out: PathBuf,
@@ -32,6 +37,7 @@ pub fn run(args: &Args) -> Result<()> {
         nx: args.nx,
         ny: args.ny,
         out: args.out.clone(),
+        leading: args.leading,
     })?;
     let p = &s.photos;
     println!("treadwear demo on {}/tests/{}", s.campaign, s.test);
@@ -50,6 +56,10 @@ pub fn run(args: &Args) -> Result<()> {
     println!(
         "mesh:     {} nodes, {} elements, min scaled Jacobian {:.3}, spline RMS deviation {:.4} mm",
         m.nodes, m.elements, m.min_scaled_jacobian, m.spline_rms_dev_mm
+    );
+    println!(
+        "leading:  {}; the counter surface moves in {}",
+        m.leading.reason, s.simulation.sliding_direction
     );
     for st in &s.simulation.steps {
         println!(

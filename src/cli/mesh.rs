@@ -1,6 +1,7 @@
 //! `treadwear mesh`: contour CSV (or an unworn block) -> structured mesh files.
 
 use crate::error::{Error, Result};
+use crate::geometry::orient::LeadingOption;
 use crate::mesh::MeshParams;
 use crate::pipeline::mesh::{run_mesh, MeshJob};
 use std::path::PathBuf;
@@ -33,9 +34,19 @@ pub struct Args {
     /// Smallest acceptable element scaled Jacobian (0..1).
     #[arg(long, default_value_t = 0.2)]
     pub min_scaled_jacobian: f64,
+    /// Leading edge (the side the counter surface reaches first; node set
+    /// `leading`): auto = the more worn end of the contour (min-x when the
+    /// contour is not clearly asymmetric), or min-x / max-x.
+    #[arg(long, default_value = "auto", value_parser = parse_leading)]
+    pub leading: LeadingOption,
     /// Output folder: mesh.vtu, mesh.inp, mesh.msh, mesh.json.
     #[arg(long, default_value = "out/mesh")]
     pub out: PathBuf,
+}
+
+/// Parse `--leading auto|min-x|max-x`.
+pub fn parse_leading(s: &str) -> std::result::Result<LeadingOption, String> {
+    s.parse()
 }
 
 fn parse_block(s: &str) -> Result<[f64; 2]> {
@@ -75,6 +86,7 @@ pub fn run(args: &Args) -> Result<()> {
         params,
         extrude,
         out: args.out.clone(),
+        leading: args.leading,
     };
     let s = run_mesh(&job)?;
     println!(
@@ -88,6 +100,7 @@ pub fn run(args: &Args) -> Result<()> {
         s.min_angle_deg,
         s.max_angle_deg
     );
+    println!("{}", s.leading.reason);
     if s.source == "contour" {
         println!(
             "spline: max deviation {:.4} mm, RMS {:.4} mm from the contour; boundary nodes within {:.1e} mm; area error {:+.4} %",

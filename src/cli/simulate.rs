@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::fe::FrictionLaw;
+use crate::geometry::orient::LeadingOption;
 use crate::mesh::QuadMesh;
 use crate::pipeline::simulate::{simulate, SimulateRequest};
 use std::path::PathBuf;
@@ -42,6 +43,11 @@ pub struct Args {
     /// Friction regularisation: bilinear:G_CRIT_MM (Eq. 45) or tanh:EPS_MM_S (Eq. 46).
     #[arg(long, default_value = "bilinear:0.05")]
     pub friction: String,
+    /// Leading edge (the side the counter surface reaches first): auto = the
+    /// mesh's node set `leading` (with --block: min x), or min-x / max-x to
+    /// put it there. The counter surface moves from leading to trailing.
+    #[arg(long, default_value = "auto", value_parser = super::mesh::parse_leading)]
+    pub leading: LeadingOption,
     /// Do not write .vtu frames.
     #[arg(long)]
     pub no_frames: bool,
@@ -136,8 +142,13 @@ pub fn run(args: &Args) -> Result<()> {
         out: args.out.clone(),
         frames: !args.no_frames,
         friction: parse_friction(&args.friction)?,
+        leading: args.leading,
     };
     let r = simulate(&req)?;
+    println!(
+        "{}: the counter surface moves in {}",
+        r.leading_reason, r.sliding_direction
+    );
     for s in &r.steps {
         println!(
             "{:<22} t = {:>9.5} s  increments {:>4}  Newton {:>5}  F_N = {:>8.4} N/mm  F_T = {:>8.4} N/mm  compression {:.4} mm  centre p {:.4} MPa  {:.3} s",

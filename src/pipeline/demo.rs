@@ -8,6 +8,7 @@
 //! stage images and figures.
 
 use crate::error::{Error, Result};
+use crate::geometry::orient::LeadingOption;
 use crate::io::OutDir;
 use crate::mesh::MeshParams;
 use crate::pipeline::mesh::{run_mesh, MeshJob, MeshSummary};
@@ -29,6 +30,8 @@ pub struct DemoJob {
     pub ny: usize,
     /// Output folder.
     pub out: PathBuf,
+    /// Leading edge of the pre-conditioned contour (`--leading`).
+    pub leading: LeadingOption,
 }
 
 /// `summary.json` of the demo.
@@ -72,6 +75,7 @@ pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
         params,
         extrude: None,
         out: mesh_dir.clone(),
+        leading: job.leading,
     })?;
     walls.push(("mesh".to_string(), t.elapsed().as_secs_f64()));
 
@@ -89,6 +93,8 @@ pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
         out: dir.path("simulate")?,
         frames: true,
         friction: Default::default(),
+        // the mesh's node sets carry the leading edge chosen above
+        leading: LeadingOption::Auto,
     })?;
     walls.push(("simulate".to_string(), t.elapsed().as_secs_f64()));
     if simulation.status != "completed" {
@@ -162,6 +168,11 @@ fn index_html(s: &DemoSummary, photos_dir: &Path) -> String {
             "{} nodes, {} elements, min scaled Jacobian {:.3}, spline RMS deviation {:.4} mm",
             m.nodes, m.elements, m.min_scaled_jacobian, m.spline_rms_dev_mm
         ),
+    );
+    row("leading edge", m.leading.reason.clone());
+    row(
+        "counter surface",
+        format!("moves in {}", s.simulation.sliding_direction),
     );
     for st in &s.simulation.steps {
         row(

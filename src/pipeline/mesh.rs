@@ -2,6 +2,7 @@
 //! `mesh.vtu`, `mesh.inp`, `mesh.msh`, `mesh.json` through a staged folder.
 
 use crate::error::{Error, Result};
+use crate::geometry::orient::{self, LeadingChoice, LeadingOption, OrientParams, Side};
 use crate::geometry::{segments_cross, Contour, MIN_CONTOUR_POINTS};
 use crate::io::{CsvTable, OutDir};
 use crate::mesh::{
@@ -90,6 +91,9 @@ pub struct MeshJob {
     /// Extrusion `(width mm, layers)`.
     pub extrude: Option<(f64, usize)>,
     pub out: PathBuf,
+    /// Which end is the leading edge (`--leading`): the node set `leading`
+    /// is put on that side, and the FE counter surface moves from it.
+    pub leading: LeadingOption,
 }
 
 /// `mesh.json`.
@@ -125,6 +129,19 @@ pub struct MeshSummary {
     pub area_rel_error: f64,
     /// Set sizes (node counts).
     pub node_sets: std::collections::BTreeMap<String, usize>,
+    /// The leading edge: side, how it was chosen, the contour measurement.
+    pub leading: LeadingChoice,
+}
+
+/// Resolve `--leading` for `contour` (detection for `auto`; for an explicit
+/// side the measurement is kept only to note a disagreement).
+pub fn leading_choice(contour: &Contour, option: LeadingOption) -> Result<LeadingChoice> {
+    let d = orient::detect(contour, &OrientParams::default());
+    let d = match option {
+        LeadingOption::Auto => Some(d?),
+        _ => d.ok(),
+    };
+    Ok(orient::choose(option, d.as_ref()))
 }
 
 fn quality_fields(s: &mut MeshSummary, q: &Quality) {
@@ -137,9 +154,10 @@ fn quality_fields(s: &mut MeshSummary, q: &Quality) {
 /// Build the 2D mesh and its summary (no files).
 pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
     let (nx, ny) = (job.params.seed.nx, job.params.seed.ny);
-    let (m, mut s) = match (&job.contour, job.block) {
+    let (mut m, mut s) = match (&job.contour, job.block) {
         (Some(path), None) => {
             let c = read_contour_csv(path)?;
+            let leading = leading_choice(&c, job.leading)?;
             let r = mesh_contour(&c, &job.params).map_err(|e| match e {
                 Error::Stage { context, reason } => Error::Stage {
                     context: format!("{}: {context}", path.display()),
@@ -170,6 +188,7 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
                 mesh_area_mm2: r.boundary.mesh_area,
                 area_rel_error: r.boundary.area_rel_error,
                 node_sets: Default::default(),
+                leading,
             };
             (r.mesh, s)
         }
@@ -192,6 +211,8 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
             }
             let m = QuadMesh::rectangle(l, h, nx, ny);
             let area = m.area();
+            let outline = Contour::new(vec![[0.0, 0.0], [0.0, -h], [l, -h], [l, 0.0]]);
+            let leading = leading_choice(&outline, job.leading)?;
             let s = MeshSummary {
                 source: "block".into(),
                 dim: 2,
@@ -215,6 +236,7 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
                 mesh_area_mm2: area,
                 area_rel_error: (area - l * h) / (l * h),
                 node_sets: Default::default(),
+                leading,
             };
             (m, s)
         }
@@ -226,6 +248,10 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
             })
         }
     };
+    // The mesh is built with `leading` at min x; name the sets by the choice.
+    if s.leading.side == Side::MaxX {
+        m.swap_leading_trailing();
+    }
     let q = check_quad(&m, &job.params.structured.quality)?;
     quality_fields(&mut s, &q);
     s.node_sets = m

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::fe::{
     output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
 };
+use crate::geometry::orient::{LeadingOption, Side};
 use crate::io::OutDir;
 use crate::material::{Material, MaterialFile};
 use crate::mesh::QuadMesh;
@@ -41,6 +42,9 @@ pub struct SimulateRequest {
     pub frames: bool,
     /// Friction regularisation.
     pub friction: FrictionLaw,
+    /// Leading edge: `Auto` keeps the mesh's node sets `leading`/`trailing`
+    /// (as `treadwear mesh` named them), `MinX`/`MaxX` put `leading` there.
+    pub leading: LeadingOption,
 }
 
 /// `result.json`.
@@ -72,6 +76,13 @@ pub struct SimulateResult {
     pub area_mm: f64,
     /// Bottom centre node used for compression and centre pressure.
     pub centre_node: usize,
+    /// Side of the leading edge (node set `leading`): "min-x" or "max-x".
+    pub leading_edge: Side,
+    /// How the leading edge was chosen.
+    pub leading_reason: String,
+    /// Direction of the counter surface's motion: "+x" or "-x" (from the
+    /// leading towards the trailing side).
+    pub sliding_direction: String,
     /// Step summaries.
     pub steps: Vec<StepSummary>,
     /// Total wall time (s).
@@ -85,6 +96,56 @@ pub fn read_mesh(path: &std::path::Path) -> Result<(QuadMesh, String)> {
     let text = crate::io::read_text(path)?;
     let mesh = crate::mesh::read_inp(&text, path)?;
     Ok((mesh, path.display().to_string()))
+}
+
+/// Side of the mesh's node set `leading` relative to `trailing` (by their
+/// mean x), `None` if either set is missing or empty or they coincide.
+pub fn leading_side(mesh: &QuadMesh) -> Option<Side> {
+    let mean_x = |name: &str| {
+        let set = mesh.node_set(name).filter(|s| !s.is_empty())?;
+        Some(set.iter().map(|&n| mesh.nodes[n][0]).sum::<f64>() / set.len() as f64)
+    };
+    let (xl, xt) = (mean_x("leading")?, mean_x("trailing")?);
+    if xl < xt {
+        Some(Side::MinX)
+    } else if xl > xt {
+        Some(Side::MaxX)
+    } else {
+        None
+    }
+}
+
+/// Apply `--leading` to the mesh's side sets; returns the side and why.
+pub fn orient_mesh(mesh: &mut QuadMesh, option: LeadingOption) -> Result<(Side, String)> {
+    let current = leading_side(mesh).ok_or_else(|| Error::Argument {
+        name: "--mesh".into(),
+        value: String::new(),
+        reason: "the mesh has no node sets LEADING and TRAILING on opposite sides: the counter surface moves from the leading towards the trailing side (`treadwear mesh` writes both)".into(),
+    })?;
+    let want = match option {
+        LeadingOption::Auto => {
+            return Ok((
+                current,
+                format!("leading edge at {current} (the mesh's node set 'leading')"),
+            ))
+        }
+        LeadingOption::MinX => Side::MinX,
+        LeadingOption::MaxX => Side::MaxX,
+    };
+    if want == current {
+        Ok((
+            want,
+            format!(
+                "leading edge at {want} (given by --leading {want}, as in the mesh's node sets)"
+            ),
+        ))
+    } else {
+        mesh.swap_leading_trailing();
+        Ok((
+            want,
+            format!("leading edge at {want} (given by --leading {want}; the mesh's node sets 'leading' and 'trailing' were swapped)"),
+        ))
+    }
 }
 
 /// Build the test program and material from the request (no files written).
@@ -163,7 +224,9 @@ pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>,
 /// failure, after writing the partial outputs, as `Err`).
 pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     let (mut program, material, source) = prepare(req)?;
-    let model = Model::block(&req.mesh, material.as_ref())?;
+    let mut mesh = req.mesh.clone();
+    let (leading_edge, leading_reason) = orient_mesh(&mut mesh, req.leading)?;
+    let model = Model::block(&mesh, material.as_ref())?;
     program.area_mm = model.top_length();
     let mut steps = program.steps();
     if let Some(names) = &req.steps {
@@ -213,6 +276,14 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
         mu_aluminium: program.mu_alu,
         area_mm: program.area_mm,
         centre_node: sim.centre_node,
+        leading_edge,
+        leading_reason,
+        sliding_direction: if sim.sliding_direction > 0.0 {
+            "+x"
+        } else {
+            "-x"
+        }
+        .into(),
         steps: sim.steps.clone(),
         wall_s: wall,
         program,
