@@ -198,7 +198,7 @@ impl<'a> Model<'a> {
         };
         let (xl, xt) = (mean_x("leading")?, mean_x("trailing")?);
         let scale = (self.mesh.area() / self.mesh.elements.len().max(1) as f64).sqrt();
-        if !((xt - xl).abs() > 1e-9 * scale) {
+        if (xt - xl).abs().is_nan() || (xt - xl).abs() <= 1e-9 * scale {
             return Err(FeError::NoSlidingDirection {
                 reason: format!(
                     "the node sets 'leading' (mean x {xl} mm) and 'trailing' (mean x {xt} mm) are not on opposite sides"

@@ -177,7 +177,7 @@ pub fn detect(contour: &Contour, params: &OrientParams) -> Result<Orientation, G
         });
     }
     let b = contour.bbox();
-    if !(b[2] - b[0] > 0.0) {
+    if (b[2] - b[0]).is_nan() || b[2] - b[0] <= 0.0 {
         return Err(GeometryError::Param {
             name: "contour",
             value: format!("x extent {} mm", b[2] - b[0]),
