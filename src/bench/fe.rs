@@ -4,7 +4,12 @@
 //! blocks, CalculiX's wall time on the same compression, peak memory; with
 //! `--grid`, the 20 (p, v) conditions of the paper on the 256-element mesh
 //! with the steady-sliding check F_T/F_N = μ_sp ± 1 % over the last 10 % of
-//! the abrasive track.
+//! the abrasive track. A second table shows the leading edge at work: the
+//! counter surface moves from the mesh's node set `leading` (min x here)
+//! towards `trailing`; at the end of the abrasive track it prints the normal
+//! force carried within 3 mm of each end and the share of the bottom in
+//! contact, also for the pre-conditioned block slid the other way (sets
+//! swapped), which takes the friction moment on its less worn end.
 //!
 //! The pre-conditioned meshes are meshed (`mesh::mesh_contour`) from the
 //! analytic pre-conditioned outline of `synth::shape` (30 x 11.245 mm, seed 1).
@@ -57,7 +62,20 @@ pub struct RunFigures {
     /// max |F_T/F_N − μ_sp|/μ_sp over the last 10 % of the track.
     pub steady_error: f64,
     pub failure: Option<String>,
+    /// d = ±1: the counter surface moved in d·x (from `leading` to `trailing`).
+    pub sliding_direction: f64,
+    /// At the last increment: normal force on the contact nodes within
+    /// [`END_BAND_MM`] (reference x) of the leading end and of the trailing
+    /// end (N per mm width).
+    pub leading_end_force_n: f64,
+    pub trailing_end_force_n: f64,
+    /// At the last increment: share of the `bottom` set's reference nodal
+    /// area whose nodes carry normal force.
+    pub bottom_contact: f64,
 }
+
+/// Width of the end bands of [`RunFigures::leading_end_force_n`] (mm).
+pub const END_BAND_MM: f64 = 3.0;
 
 /// Run the five steps on `mesh` at (p, v) with μ_sp.
 pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> Result<RunFigures> {
@@ -97,7 +115,42 @@ pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> R
         .filter(|i| i.step == last_step && i.time_s >= t_end - 0.1 * t_sp - 1e-12)
         .map(|i| (i.effective_mu - mu_sp).abs() / mu_sp)
         .fold(0.0, f64::max);
+    let d = solver.sliding_direction();
+    let (xmin, xmax) = mesh
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p[0]), b.max(p[0]))
+        });
+    let (x_lead, x_trail) = if d > 0.0 { (xmin, xmax) } else { (xmax, xmin) };
+    let bottom = mesh.node_set("bottom").unwrap_or(&[]);
+    let (mut f_lead, mut f_trail, mut a_touch, mut a_bottom) = (0.0, 0.0, 0.0, 0.0);
+    if let Some(last) = sim.history.increments.last() {
+        for n in &last.nodes {
+            let x = mesh.nodes[n.node][0];
+            if (x - x_lead).abs() <= END_BAND_MM {
+                f_lead += n.normal_force_n;
+            }
+            if (x - x_trail).abs() <= END_BAND_MM {
+                f_trail += n.normal_force_n;
+            }
+            if bottom.contains(&n.node) {
+                a_bottom += n.area_ref_mm;
+                if n.normal_force_n > 0.0 {
+                    a_touch += n.area_ref_mm;
+                }
+            }
+        }
+    }
     Ok(RunFigures {
+        sliding_direction: d,
+        leading_end_force_n: f_lead,
+        trailing_end_force_n: f_trail,
+        bottom_contact: if a_bottom > 0.0 {
+            a_touch / a_bottom
+        } else {
+            0.0
+        },
         completed: sim.failure.is_none(),
         wall_s,
         increments: sim.steps.iter().map(|s| s.increments).sum(),
@@ -160,8 +213,17 @@ pub fn run(args: &Args) -> Result<()> {
         "speed-up"
     );
     let mu12 = mu_at(1.2, 100.0)?;
+    let mut direction_rows = Vec::new();
     for (name, mesh, flat) in &meshes {
         let r = five_steps(mesh, 1.2, 100.0, mu12, mu_alu)?;
+        direction_rows.push((
+            name.clone(),
+            mesh.clone(),
+            r.sliding_direction,
+            r.leading_end_force_n,
+            r.trailing_end_force_n,
+            r.bottom_contact,
+        ));
         // Frictionless compression at p = 1.2 (long-term Yeoh) on the flat-bottom
         // mesh of the same layout, where the CalculiX rigid-plate deck applies.
         let (csim, cwall) = crate::pipeline::simulate::fe_compression(flat, &Yeoh::paper(), 1.2)?;
@@ -206,6 +268,42 @@ pub fn run(args: &Args) -> Result<()> {
         if let Some(f) = &r.failure {
             println!("    {name}: {f}");
         }
+    }
+    // The leading edge: the counter surface moves from the node set `leading`
+    // towards `trailing`; the same pre-conditioned block slid the other way
+    // (sets swapped) for comparison.
+    let mut reversed = meshes[1].1.clone();
+    reversed.swap_leading_trailing();
+    let r = five_steps(&reversed, 1.2, 100.0, mu12, mu_alu)?;
+    direction_rows.push((
+        format!("{} reversed", meshes[1].0),
+        reversed,
+        r.sliding_direction,
+        r.leading_end_force_n,
+        r.trailing_end_force_n,
+        r.bottom_contact,
+    ));
+    println!(
+        "\nleading edge (node set `leading`; the counter surface moves from it), end of the abrasive track, p = 1.2, v = 100:"
+    );
+    println!(
+        "{:<33} {:>7} {:>7} | {:>13} {:>13} | {:>10}",
+        "mesh", "leading", "surface", "F_N lead 3mm", "F_N trail 3mm", "in contact"
+    );
+    for (name, mesh, d, fl, ft, c) in &direction_rows {
+        let side = match crate::pipeline::simulate::leading_side(mesh) {
+            Some(s) => s.name(),
+            None => "-",
+        };
+        println!(
+            "{:<33} {:>7} {:>7} | {:>13.3} {:>13.3} | {:>9.1}%",
+            name,
+            side,
+            if *d > 0.0 { "+x" } else { "-x" },
+            fl,
+            ft,
+            100.0 * c
+        );
     }
     if args.grid {
         let mesh = &meshes[1].1;
