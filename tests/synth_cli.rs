@@ -35,6 +35,10 @@ fn samples_cli_writes_bench_cases_and_rejects_bad_input() {
         ),
         (vec!["--campaign", "lab-z"], "unknown campaign"),
         (vec!["--px-per-mm", "0"], "--px-per-mm"),
+        (
+            vec!["--bench-cases", "--set", "bogus"],
+            "must be standard, holdout or all",
+        ),
     ] {
         let target = base.join("bad");
         let o = bin()

@@ -26,7 +26,7 @@ use crate::error::{Error, Result};
 use crate::geometry::Contour;
 use crate::photo::{contour_from_photo, scale_to_mm, ContourParams, Method};
 use crate::synth::transform::{apply, mat_inv};
-use crate::synth::{bench_cases, render_pair, Truth};
+use crate::synth::{cases, render_pair, CaseSet, Truth};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -38,6 +38,10 @@ pub struct Args {
     /// `synth::bench_cases()` in memory.
     #[arg(long)]
     pub cases: Option<PathBuf>,
+    /// Generated cases: `standard` (synth::bench_cases), `holdout`
+    /// (synth::holdout_cases: another camera set-up and rendering) or `all`.
+    #[arg(long, default_value = "standard")]
+    pub set: CaseSet,
 }
 
 /// Errors of a contour against the truth, mm.
@@ -351,7 +355,7 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
         None => {
-            for spec in bench_cases() {
+            for spec in cases(args.set) {
                 let pair = render_pair(&spec)?;
                 each(&spec.name, &pair.before, &pair.after, &pair.truth);
             }

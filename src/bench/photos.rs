@@ -31,6 +31,10 @@ pub struct Args {
     /// Only cases whose name contains this text.
     #[arg(long)]
     pub case: Option<String>,
+    /// Generated cases: `standard` (synth::bench_cases), `holdout`
+    /// (synth::holdout_cases: another camera set-up and rendering) or `all`.
+    #[arg(long, default_value = "standard")]
+    pub set: crate::synth::CaseSet,
 }
 
 fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
@@ -103,7 +107,7 @@ pub fn run(args: &Args) -> Result<()> {
 }
 
 fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
-    let cases: Vec<_> = crate::synth::bench_cases()
+    let cases: Vec<_> = crate::synth::cases(args.set)
         .into_iter()
         .filter(|c| {
             args.case

@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::pipeline::samples;
 use crate::synth::campaign::{LAB_A_PX_PER_MM, LAB_A_SEED};
+use crate::synth::CaseSet;
 use std::path::PathBuf;
 
 /// Arguments of `treadwear samples`.
@@ -23,15 +24,21 @@ pub struct Args {
     /// Write the benchmark cases as test folders OUT/<case>/ instead of a campaign.
     #[arg(long)]
     pub bench_cases: bool,
-    /// With --bench-cases: only these cases (comma-separated names).
+    /// With --bench-cases: only these cases (comma-separated names, of
+    /// either set).
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
+    /// With --bench-cases: which cases, `standard` (synth::bench_cases),
+    /// `holdout` (synth::holdout_cases: another camera set-up and
+    /// rendering) or `all`.
+    #[arg(long, default_value = "standard")]
+    pub set: CaseSet,
 }
 
 /// Run `treadwear samples`.
 pub fn run(args: &Args) -> Result<()> {
     let reports = if args.bench_cases {
-        let cases = samples::select_bench_cases(&args.cases)?;
+        let cases = samples::select_cases(&args.cases, args.set)?;
         samples::write_bench_cases(&args.out, &cases)?
     } else {
         let c = samples::campaign_spec(&args.campaign, args.seed, args.px_per_mm)?;

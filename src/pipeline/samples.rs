@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::io::OutDir;
 use crate::synth::campaign::{self, CampaignSpec};
-use crate::synth::{bench_case, bench_cases, render_pair, CaseSpec, SynthPair, Truth};
+use crate::synth::{cases, find_case, render_pair, CaseSet, CaseSpec, SynthPair, Truth};
 use std::path::Path;
 use std::time::Instant;
 
@@ -126,17 +126,24 @@ pub fn render_timed(spec: &CaseSpec) -> Result<(SynthPair, f64, Option<f64>)> {
     Ok((pair, wall, cpu))
 }
 
-/// The benchmark cases selected by name (all if `names` is empty); an
-/// unknown name is an error that lists the known ones.
+/// The standard benchmark cases selected by name (all if `names` is
+/// empty); see [`select_cases`].
 pub fn select_bench_cases(names: &[String]) -> Result<Vec<CaseSpec>> {
-    let all = bench_cases();
+    select_cases(names, CaseSet::Standard)
+}
+
+/// The cases of `set` (all of them if `names` is empty), or the standard
+/// and holdout cases called `names`; an unknown name is an error that lists
+/// the known ones.
+pub fn select_cases(names: &[String], set: CaseSet) -> Result<Vec<CaseSpec>> {
     if names.is_empty() {
-        return Ok(all);
+        return Ok(cases(set));
     }
+    let all = cases(CaseSet::All);
     names
         .iter()
         .map(|n| {
-            bench_case(n).ok_or_else(|| Error::Argument {
+            find_case(n).ok_or_else(|| Error::Argument {
                 name: "--cases".into(),
                 value: n.clone(),
                 reason: format!(

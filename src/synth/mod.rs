@@ -14,21 +14,30 @@
 //! - [`raster`]: exact area coverage (anti-aliasing) of the outline.
 //! - [`nuisance`]: defocus, sensor noise, JPEG.
 //! - [`render`]: both photos and the [`Truth`].
+//! - [`imaging`], [`optics`], [`sensor`]: a second, physically different
+//!   imaging chain (linear light, PSF, lens distortion, tone curve, Bayer
+//!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
 //! - [`campaign`]: friction and wear characteristics, material file and
 //!   validation tests of a sample campaign (`FORMATS.md`).
 
 pub mod campaign;
+pub mod holdout;
+pub mod imaging;
 pub mod noise;
 pub mod nuisance;
+pub mod optics;
 pub mod raster;
 pub mod render;
 pub mod rng;
 pub mod scene;
+pub mod sensor;
 pub mod shape;
 pub mod spec;
 pub mod transform;
 pub mod truth;
 
+pub use holdout::{cases, find_case, holdout_cases, CaseSet};
+pub use imaging::Imaging;
 pub use render::{render_pair, SynthPair};
 pub use spec::{bench_case, bench_cases, CaseSpec, FIELD_MM};
 pub use transform::Mat3;

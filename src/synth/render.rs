@@ -20,6 +20,7 @@
 //! similarity `before_to_after` about the image centre (the block was
 //! dismounted and remounted, Section 2.5.1).
 
+use super::imaging;
 use super::nuisance::{expose, gaussian_blur_rgb, jpeg_round_trip};
 use super::raster::coverage;
 use super::rng::Rng;
@@ -45,17 +46,26 @@ pub struct SynthPair {
 /// Vertical position of the image centre in the block frame, mm.
 const VIEW_CENTRE_Y_MM: f64 = -3.0;
 
-/// Block mm -> before pixel: x right, y up mapped to rows down.
+/// Block mm -> before pixel: x right, y up mapped to rows down. With a
+/// holdout camera roll or block offset, that picture is then turned about
+/// the image centre and shifted (`similarity_about`).
 fn before_camera(spec: &CaseSpec) -> Mat3 {
     let [w, h] = spec.image_size();
     let s = spec.px_per_mm;
     let cc = [(w as f64 - 1.0) / 2.0, (h as f64 - 1.0) / 2.0];
     let x0 = 0.5 * spec.block_length_mm;
-    [
+    let level = [
         [s, 0.0, cc[0] - s * x0],
         [0.0, -s, cc[1] + s * VIEW_CENTRE_Y_MM],
         [0.0, 0.0, 1.0],
-    ]
+    ];
+    match &spec.imaging {
+        Some(im) if im.roll_deg != 0.0 || im.offset_px != [0.0, 0.0] => mat_mul(
+            &similarity_about(cc, 1.0, im.roll_deg, im.offset_px),
+            &level,
+        ),
+        _ => level,
+    }
 }
 
 /// Before pixel -> after pixel.
@@ -84,8 +94,19 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
     let b2a = camera_change(spec);
     let to_after = mat_mul(&b2a, &to_before);
     let scene = Scene::new(spec, &shapes);
+    // the lens distorts where the edges are in the photos (holdout only)
+    let lens = spec
+        .imaging
+        .as_ref()
+        .and_then(|im| im.lens(spec.image_size()));
+    let to_px = |m: &Mat3, p: [f64; 2]| -> [f64; 2] {
+        match &lens {
+            Some(l) => l.distort(apply(m, p)),
+            None => apply(m, p),
+        }
+    };
     let px = |m: &Mat3, poly: &[[f64; 2]]| -> Vec<[f64; 2]> {
-        poly.iter().map(|&p| apply(m, p)).collect()
+        poly.iter().map(|&p| to_px(m, p)).collect()
     };
     let before_px = px(&to_before, &shapes.before_poly);
     let after_px = px(&to_after, &shapes.after_poly);
@@ -93,22 +114,18 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
     for p in &shapes.particles {
         after_polys.push(px(&to_after, &p.polygon));
     }
-    let before = render_photo(
-        spec,
-        &scene,
+    let photo =
+        |polys: &[Vec<[f64; 2]>], bottom: (Bottom, f64), m: &Mat3, k: u64| match &spec.imaging {
+            Some(im) => imaging::render_photo(spec, im, &scene, polys, bottom, m, lens.as_ref(), k),
+            None => render_photo(spec, &scene, polys, bottom, m, k),
+        };
+    let before = photo(
         std::slice::from_ref(&before_px),
         shapes.before_bottom,
         &to_before,
         0,
     )?;
-    let after = render_photo(
-        spec,
-        &scene,
-        &after_polys,
-        shapes.after_bottom,
-        &to_after,
-        1,
-    )?;
+    let after = photo(&after_polys, shapes.after_bottom, &to_after, 1)?;
     let round6 = |v: Vec<[f64; 2]>| -> Vec<[f64; 2]> {
         v.into_iter()
             .map(|p| [(p[0] * 1e6).round() / 1e6, (p[1] * 1e6).round() / 1e6])
@@ -126,7 +143,7 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
         after_contour_mm: shapes.after_poly.clone(),
         before_contour_px: round6(before_px),
         after_contour_px: round6(after_px),
-        top_y_px: [apply(&to_before, centre)[1], apply(&to_after, centre)[1]],
+        top_y_px: [to_px(&to_before, centre)[1], to_px(&to_after, centre)[1]],
         block_to_before_px: to_before,
         block_to_after_px: to_after,
         before_to_after: b2a,
@@ -141,6 +158,7 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
             .collect(),
         image_size_px: spec.image_size(),
         spec: spec.clone(),
+        lens,
     };
     Ok(SynthPair {
         before,

@@ -225,6 +225,7 @@ fn hue_rotate(c: [f32; 3], deg: f64) -> [f32; 3] {
 #[derive(Debug, Clone)]
 pub struct Scene {
     board_rgb: [f32; 3],
+    alu_rgb: [f32; 3],
     board_oct: Vec<Octave>,
     board_tint: Vec<Octave>,
     alu_oct: Vec<Octave>,
@@ -516,18 +517,33 @@ impl Scene {
             ));
         }
         let [tl, tr] = shapes.before.top_corners;
+        // glue line from 0.06 mm below the top surface up into the mount,
+        // squeezed out beyond the top corners
+        let im = spec.imaging.as_ref();
+        let (glue_y, glue_hh) = match im.and_then(|i| i.glue_thickness_mm) {
+            Some(t) => (-0.06 + 0.5 * t, 0.5 * t),
+            None => (0.05, 0.11),
+        };
+        let overhang = im.and_then(|i| i.glue_overhang_mm).unwrap_or(0.3);
         top.push(Feature {
             sdf: Sdf::Rect {
-                c: [0.5 * (tl[0] + tr[0]), 0.05],
-                h: [0.5 * (tr[0] - tl[0]) + 0.3, 0.11],
+                c: [0.5 * (tl[0] + tr[0]), glue_y],
+                h: [0.5 * (tr[0] - tl[0]) + overhang, glue_hh],
                 round: 0.06,
             },
             paint: Paint::Glue,
             alpha: 1.0,
         });
-        let base = [0.56f32, 0.45, 0.20];
+        let base = im
+            .and_then(|i| i.board_rgb)
+            .unwrap_or([0.56f32, 0.45, 0.20]);
+        let alu_rgb = match im.and_then(|i| i.mount_grey) {
+            Some(g) => [0.60 * g as f32, 0.61 * g as f32, 0.63 * g as f32],
+            None => [0.60, 0.61, 0.63],
+        };
         Scene {
             board_rgb: hue_rotate(base, spec.board_hue_deg),
+            alu_rgb,
             board_oct: vec![
                 Octave::iso(2.7, 0.07, s(1)),
                 Octave::iso(0.75, 0.06, s(2)),
@@ -574,7 +590,8 @@ impl Scene {
             Paint::Flat(c) => c,
             Paint::Aluminium(k) => {
                 let t = k * (1.0 + fbm(&self.alu_oct, x, y, fw));
-                [0.60 * t, 0.61 * t, 0.63 * t]
+                let a = self.alu_rgb;
+                [a[0] * t, a[1] * t, a[2] * t]
             }
             Paint::Glue => {
                 let t = 1.0 + fbm(&self.glue_oct, x, y, fw);
@@ -598,6 +615,28 @@ impl Scene {
                 *c *= shadow;
             }
         }
+        self.top.composite(self, &mut col, x, y, fw);
+        col
+    }
+
+    /// As [`Scene::background`], with `shade` applied to the board (and
+    /// what is painted on it) before the mount and glue are composited: the
+    /// holdout imaging multiplies the board's linear radiance by its shadow
+    /// there.
+    #[inline]
+    pub fn background_with(
+        &self,
+        x: f64,
+        y: f64,
+        fw: f64,
+        shade: impl Fn([f32; 3]) -> [f32; 3],
+    ) -> [f32; 3] {
+        let t = 1.0 + fbm(&self.board_oct, x, y, fw);
+        let tint = fbm(&self.board_tint, x, y, fw);
+        let b = self.board_rgb;
+        let mut col = [b[0] * t * (1.0 + tint), b[1] * t, b[2] * t * (1.0 - tint)];
+        self.board.composite(self, &mut col, x, y, fw);
+        col = shade(col);
         self.top.composite(self, &mut col, x, y, fw);
         col
     }

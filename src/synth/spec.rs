@@ -60,6 +60,11 @@ pub struct CaseSpec {
     pub after_rotation_deg: f64,
     /// Scale of the after photo relative to the before photo.
     pub after_scale: f64,
+    /// The holdout imaging chain (another camera set-up and rendering, see
+    /// `synth::imaging`); `None` = the standard renderer. Not written to
+    /// `truth.json` when `None`, so standard cases serialise as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imaging: Option<super::imaging::Imaging>,
 }
 
 impl CaseSpec {
@@ -88,6 +93,7 @@ impl CaseSpec {
             after_shift_px: [24.5, -15.25],
             after_rotation_deg: 0.8,
             after_scale: 1.01,
+            imaging: None,
         }
     }
 
@@ -135,6 +141,9 @@ impl CaseSpec {
         let [w, h] = self.image_size();
         check("image width px", w as f64, 16.0, 20_000.0)?;
         check("image height px", h as f64, 16.0, 20_000.0)?;
+        if let Some(im) = &self.imaging {
+            im.validate(self)?;
+        }
         Ok(())
     }
 }

@@ -1,5 +1,6 @@
 //! Ground truth of a synthetic case, written as `truth.json`.
 
+use super::optics::Lens;
 use super::spec::CaseSpec;
 use super::transform::{apply, Mat3};
 use crate::geometry::Contour;
@@ -56,6 +57,12 @@ pub struct Truth {
     pub image_size_px: [u32; 2],
     /// The case that was rendered.
     pub spec: CaseSpec,
+    /// Radial lens distortion of both photos (holdout imaging only): then
+    /// the px contours and `top_y_px` are `lens.distort(block_to_*_px (x,
+    /// y))`, and `block_to_*_px` is the ideal pinhole part of the camera.
+    /// Not written when `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lens: Option<Lens>,
 }
 
 impl Truth {
@@ -69,13 +76,22 @@ impl Truth {
         Contour::new(self.after_contour_mm.clone())
     }
 
-    /// Map a block-frame point (mm) into the before photo.
+    /// Map a block-frame point (mm) into the before photo (through the
+    /// lens distortion, if any).
     pub fn mm_to_before_px(&self, p: [f64; 2]) -> [f64; 2] {
-        apply(&self.block_to_before_px, p)
+        self.distort(apply(&self.block_to_before_px, p))
     }
 
-    /// Map a block-frame point (mm) into the after photo.
+    /// Map a block-frame point (mm) into the after photo (through the lens
+    /// distortion, if any).
     pub fn mm_to_after_px(&self, p: [f64; 2]) -> [f64; 2] {
-        apply(&self.block_to_after_px, p)
+        self.distort(apply(&self.block_to_after_px, p))
+    }
+
+    fn distort(&self, p: [f64; 2]) -> [f64; 2] {
+        match &self.lens {
+            Some(l) => l.distort(p),
+            None => p,
+        }
     }
 }
