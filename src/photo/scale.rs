@@ -146,7 +146,7 @@ pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
     }
     let bottom = p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
     let hgt = bottom - top;
-    if !(hgt > 10.0) {
+    if hgt.is_nan() || hgt <= 10.0 {
         return None;
     }
     let cmid = 0.5
@@ -287,7 +287,7 @@ pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
             };
             let icpt = (sy - slope * sx) / n_t;
             let s_t = -icpt / slope;
-            (slope > 0.0 && (0.0..=s_max).contains(&s_t)).then(|| end + dirn * s_t)
+            (slope > 0.0 && (0.0..=s_max).contains(&s_t)).then_some(end + dirn * s_t)
         } else {
             None
         };
