@@ -70,7 +70,14 @@ fn contour_of_a_generated_photo_writes_csv_json_and_stage_images() {
     let xmax = pts.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
     let ymax = pts.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
     let ymin = pts.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-    assert!(xmin.abs() < 1e-9 && (xmax - length_mm).abs() < 1e-6 && ymax.abs() < 1e-9);
+    // x = 0 and x = length at the walls' extreme points, read off the wall
+    // lines (Section 2.5.2 with fitted walls): the contour's own extreme
+    // points are within a quarter pixel of them.
+    let qpx = 0.25 / ppm_true;
+    assert!(
+        xmin.abs() < qpx && (xmax - length_mm).abs() < qpx && ymax.abs() < 1e-9,
+        "x {xmin}..{xmax}, top {ymax}"
+    );
     let h_mm = (s.bottom - s.top) / ppm_true;
     assert!((ymin + h_mm).abs() < 0.02, "height {ymin} vs {}", -h_mm);
     let json: serde_json::Value =
