@@ -136,6 +136,58 @@ fn holdout_edges_lie_on_the_distorted_truth() {
     assert!((tilt - 2.0).abs() < 0.1, "{tilt}");
 }
 
+/// The board is one scene seen through two cameras with the same lens: a
+/// before pixel away from the block, mapped by the exact correspondence
+/// `Truth::before_px_to_after_px` (undistort, camera change, distort), has
+/// the same linear-light value in the after photo. Tolerance: median
+/// absolute difference < 0.004 (about 2 sensor-noise sigma of two samples
+/// on the board; measured 0.0014); the correspondence 2 px off must be
+/// clearly worse (> 1.5 x, measured 2.9 x), as in `synth_truth.rs`, and so
+/// must `before_to_after` alone, which ignores the lens (> 1.3 x, measured
+/// 1.8 x at k1 = -0.03).
+#[test]
+fn the_holdout_board_is_one_scene_through_two_cameras() {
+    let spec = small_holdout("hx-cameras", 33);
+    let pair = render_pair(&spec).unwrap();
+    let t = &pair.truth;
+    let [w, h] = t.image_size_px.map(|v| v as usize);
+    let (lb, la) = (
+        linear_luma(&pair.before, Tone::Srgb),
+        linear_luma(&pair.after, Tone::Srgb),
+    );
+    let inv = treadwear::synth::transform::mat_inv(&t.block_to_before_px).unwrap();
+    let lens = t.lens.unwrap();
+    let mut rng = treadwear::synth::rng::Rng::new(5);
+    let (mut diffs, mut diffs_off, mut diffs_s) = (Vec::new(), Vec::new(), Vec::new());
+    while diffs.len() < 3000 {
+        let c = rng.range(30.0, w as f64 - 30.0).round();
+        let r = rng.range(30.0, h as f64 - 30.0).round();
+        let mm = apply(&inv, lens.undistort([c, r]));
+        if mm[0] > -2.0 && mm[0] < t.length_mm + 2.0 && mm[1] > -spec.block_height_mm - 2.0 {
+            continue; // the block and the mount above it
+        }
+        let q = t.before_px_to_after_px([c, r]);
+        if q[0] < 1.0 || q[1] < 1.0 || q[0] > w as f64 - 4.0 || q[1] > h as f64 - 4.0 {
+            continue;
+        }
+        let g0 = lb[r as usize * w + c as usize];
+        diffs.push((bilinear(&la, w, q[0], q[1]) - g0).abs());
+        diffs_off.push((bilinear(&la, w, q[0] + 2.0, q[1]) - g0).abs());
+        let s = apply(&t.before_to_after, [c, r]);
+        diffs_s.push((bilinear(&la, w, s[0], s[1]) - g0).abs());
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v[v.len() / 2]
+    };
+    let (m, m_off) = (median(&mut diffs), median(&mut diffs_off));
+    let m_s = median(&mut diffs_s);
+    assert!(m < 0.004, "median |after(T p) - before(p)| = {m}");
+    assert!(m_off > 1.5 * m, "a 2 px error must be visible: {m_off} vs {m}");
+    // the pinhole similarity alone (the lens ignored) is off too
+    assert!(m_s > 1.3 * m, "lens ignored: {m_s} vs {m}");
+}
+
 /// The part of polygon `p` on the side `a x + b y + c > 0` of a line
 /// (Sutherland-Hodgman against one half-plane).
 fn clip(p: &[[f64; 2]], l: [f64; 3]) -> Vec<[f64; 2]> {

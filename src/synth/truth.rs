@@ -88,6 +88,19 @@ impl Truth {
         self.distort(apply(&self.block_to_after_px, p))
     }
 
+    /// Where the scene point seen at before-photo pixel `p` (column, row)
+    /// appears in the after photo: `before_to_after` itself without a lens;
+    /// with lens distortion `distort(before_to_after (undistort(p)))`, which
+    /// is not a similarity (the lens stays with the camera while the camera
+    /// moves). A similarity fitted to it over the board differs from
+    /// `before_to_after` by ~0.1-0.2 px over the block in the holdout cases.
+    pub fn before_px_to_after_px(&self, p: [f64; 2]) -> [f64; 2] {
+        match &self.lens {
+            Some(l) => l.distort(apply(&self.before_to_after, l.undistort(p))),
+            None => apply(&self.before_to_after, p),
+        }
+    }
+
     fn distort(&self, p: [f64; 2]) -> [f64; 2] {
         match &self.lens {
             Some(l) => l.distort(p),
