@@ -183,7 +183,10 @@ fn the_holdout_board_is_one_scene_through_two_cameras() {
     let (m, m_off) = (median(&mut diffs), median(&mut diffs_off));
     let m_s = median(&mut diffs_s);
     assert!(m < 0.004, "median |after(T p) - before(p)| = {m}");
-    assert!(m_off > 1.5 * m, "a 2 px error must be visible: {m_off} vs {m}");
+    assert!(
+        m_off > 1.5 * m,
+        "a 2 px error must be visible: {m_off} vs {m}"
+    );
     // the pinhole similarity alone (the lens ignored) is off too
     assert!(m_s > 1.3 * m, "lens ignored: {m_s} vs {m}");
 }
