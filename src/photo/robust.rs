@@ -1808,8 +1808,27 @@ pub(crate) fn contour_robust(
         }
         if trimmed[seed_i] {
             keep_component(&mut trimmed, rwu, rhu, seed_i);
-            fill_holes_bool(&mut trimmed, rwu, rhu);
-            region = trimmed;
+            // The ratio weighs a mixed edge pixel by its brightness, so on a
+            // bright (unshadowed) board it calls pixels with up to ~3/4
+            // rubber coverage board: the trimmed region grows back by one
+            // pixel (4-neighbours) within the luma region, which leaves
+            // unshadowed edges as they were and removes all but one pixel
+            // of a shadow joined to the block.
+            let mut grown = trimmed.clone();
+            for r in 0..rhu {
+                for c in 0..rwu {
+                    let i = r * rwu + c;
+                    if region[i] && !trimmed[i] {
+                        let near = (c > 0 && trimmed[i - 1])
+                            || (c + 1 < rwu && trimmed[i + 1])
+                            || (r > 0 && trimmed[i - rwu])
+                            || (r + 1 < rhu && trimmed[i + rwu]);
+                        grown[i] = near;
+                    }
+                }
+            }
+            fill_holes_bool(&mut grown, rwu, rhu);
+            region = grown;
         }
     }
     if p.debug_images {
