@@ -1442,6 +1442,27 @@ fn refine_edges_skip(
     (out, measured)
 }
 
+/// Gaussian along rows only (horizontal), edges clamped.
+fn gaussian_rows(img: &GrayF32, sigma: f32) -> GrayF32 {
+    let k = super::gaussian_kernel(sigma);
+    let r = (k.len() / 2) as i64;
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    let s = img.as_raw();
+    let mut out = vec![0f32; s.len()];
+    for y in 0..h {
+        let row = &s[(y * w) as usize..((y + 1) * w) as usize];
+        for x in 0..w {
+            let mut acc = 0.0;
+            for (j, &kv) in k.iter().enumerate() {
+                let xx = (x + j as i64 - r).clamp(0, w - 1);
+                acc += kv * row[xx as usize];
+            }
+            out[(y * w + x) as usize] = acc;
+        }
+    }
+    GrayF32::from_raw(w as u32, h as u32, out).expect("size matches")
+}
+
 /// Bridge the unmeasured runs of a closed polyline linearly between their
 /// measured neighbours (in place).
 fn bridge_unmeasured(out: &mut [[f64; 2]], measured: &[bool]) {
@@ -1919,17 +1940,44 @@ pub(crate) fn contour_robust(
             .map(|i| !need[i] || occluded(base[i], normals[i]))
             .collect();
         if skip.iter().any(|&s| !s) {
-            // Chroma offsets are noisier (a shadowed, dark board): smoothing
-            // adapts up to a quarter of the particle radius (~0.25 mm).
-            let (cp, cm) = refine_edges_skip(
+            // The chroma feature is noisier (a shadowed, dark board, often
+            // subsampled chroma). Along the bottom (outward normal within
+            // 26 deg of straight down, n_y > 0.9) the feature is first averaged along
+            // the rows with a Gaussian of a tenth of the particle radius
+            // (~0.1 mm): for a straight edge this only widens the blur
+            // across it symmetrically (by sigma sin(slope)), for the gently
+            // curved bottom (radius >= tens of mm) the shift sigma^2 / 2R
+            // is below 0.01 px; steeper parts keep the isotropic feature.
+            // The offsets' smoothing adapts up to a quarter of the particle
+            // radius (~0.25 mm).
+            let sa = (0.1 * prad as f64).max(1.0) as f32;
+            let feat = gaussian_rows(&cue.feature, sa);
+            let skip_h: Vec<bool> = (0..n).map(|i| skip[i] || normals[i][1] < 0.9).collect();
+            let skip_o: Vec<bool> = (0..n).map(|i| skip[i] || normals[i][1] >= 0.9).collect();
+            let (cp_h, cm_h) = refine_edges_skip(
+                &feat,
+                &base,
+                rp.edge_search_px,
+                rp.offset_smoothing_px,
+                (0.25 * prad as f64).max(rp.offset_smoothing_px),
+                model_sigma,
+                &skip_h,
+            );
+            let (mut cp, mut cm) = refine_edges_skip(
                 &cue.feature,
                 &base,
                 rp.edge_search_px,
                 rp.offset_smoothing_px,
                 (0.25 * prad as f64).max(rp.offset_smoothing_px),
                 model_sigma,
-                &skip,
+                &skip_o,
             );
+            for i in 0..n {
+                if !skip_h[i] {
+                    cp[i] = cp_h[i];
+                    cm[i] = cm_h[i];
+                }
+            }
             // Chroma points replace the luma ones; then the unmeasured runs
             // are bridged again between the merged measured points.
             for i in 0..n {
