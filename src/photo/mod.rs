@@ -41,7 +41,7 @@ pub use gaussian::{gaussian, gaussian_kernel};
 pub use invert::invert;
 pub use marching_squares::marching_squares;
 pub use robust::{
-    detect_block, detect_top_surface, fill_holes, local_threshold, refine_edges,
+    detect_block, detect_top_surface, detect_top_tilt, fill_holes, local_threshold, refine_edges,
     remove_bottom_particles, BlockDetection, RobustParams,
 };
 pub use scale::{fit_walls, pixel_to_mm, scale_to_mm, Scaled, WallLine};
@@ -193,8 +193,14 @@ pub struct ContourOutput {
     pub stage_wall_s: Vec<(String, f64)>,
     /// Bounding box of the final block mask `[col_min, row_min, col_max, row_max]`.
     pub block_mask_bbox: [u32; 4],
-    /// Row of the top surface used to close the contour (given or detected).
+    /// Row of the top surface used to close the contour (given or detected),
+    /// at the column `top_col_px`.
     pub top_y_px: f64,
+    /// Tilt of the top surface line, rows per column (0 = level; the robust
+    /// chain detects it, a given `top_y_px` is level).
+    pub top_slope: f64,
+    /// Column at which the top surface is at `top_y_px` (the block's middle).
+    pub top_col_px: f64,
     /// Seed point used `(column, row)`.
     pub seed_px: [f64; 2],
 }

@@ -146,6 +146,8 @@ pub(crate) fn contour_paper(
         stage_wall_s: walls,
         block_mask_bbox: bbox,
         top_y_px: p.top_y_px.unwrap_or(rmin),
+        top_slope: 0.0,
+        top_col_px: 0.5 * (b[0] + b[2]),
         seed_px: seed,
     })
 }

@@ -784,6 +784,113 @@ pub fn detect_top_surface(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) ->
     Some(t)
 }
 
+/// Tilt of the top surface (step 4, for a camera that is not level with the
+/// rig, e.g. the after photo of a remounted block): the central 80 % of the
+/// region's columns are split into 8 bands, [`detect_top_surface`] runs on
+/// each band, and a line `row = t + s (col - col_c)` is fitted to the band
+/// rows by least squares, once refitted without the worst band if it is off
+/// by more than 3 times the median residual and 0.5 px. Returns
+/// `(col_c, s)`, `col_c` the middle of the region's columns; `None` if fewer
+/// than 4 bands give a top.
+pub fn detect_top_tilt(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Option<(f64, f64)> {
+    let (w, h) = mask.dimensions();
+    let m = mask.as_raw();
+    let (mut c0, mut c1) = (u32::MAX, 0u32);
+    for r in 0..h {
+        for c in 0..w {
+            if m[(r * w + c) as usize] > 0 {
+                c0 = c0.min(c);
+                c1 = c1.max(c);
+            }
+        }
+    }
+    if c0 >= c1 {
+        return None;
+    }
+    let span = (c1 - c0) as f64;
+    let cc = 0.5 * (c0 + c1) as f64;
+    let bands = 8;
+    let (a0, a1) = (c0 as f64 + 0.1 * span, c1 as f64 - 0.1 * span);
+    let bw = (a1 - a0) / bands as f64;
+    let mut pts = Vec::new();
+    for k in 0..bands {
+        let (b0, b1) = (
+            (a0 + k as f64 * bw).round() as u32,
+            (a0 + (k + 1) as f64 * bw).round() as u32,
+        );
+        if b1 <= b0 + 4 {
+            continue;
+        }
+        let band = GrayImage::from_fn(w, h, |c, r| {
+            if c >= b0 && c <= b1 {
+                *mask.get_pixel(c, r)
+            } else {
+                image::Luma([0])
+            }
+        });
+        let sd = (seed.0.clamp(b0, b1), seed.1);
+        if let Some(t) = detect_top_surface(gray, &band, sd) {
+            pts.push([0.5 * (b0 + b1) as f64 - cc, t]);
+        }
+    }
+    let fit = |p: &[[f64; 2]]| -> Option<(f64, f64)> {
+        let n = p.len() as f64;
+        let (sx, sy) = p.iter().fold((0.0, 0.0), |a, q| (a.0 + q[0], a.1 + q[1]));
+        let (mx, my) = (sx / n, sy / n);
+        let (mut sxx, mut sxy) = (0.0, 0.0);
+        for q in p {
+            sxx += (q[0] - mx) * (q[0] - mx);
+            sxy += (q[0] - mx) * (q[1] - my);
+        }
+        (sxx > 0.0).then(|| (my - sxy / sxx * mx, sxy / sxx))
+    };
+    if pts.len() < 4 {
+        return None;
+    }
+    let (t, sl) = fit(&pts)?;
+    let res: Vec<f64> = pts.iter().map(|q| (q[1] - t - sl * q[0]).abs()).collect();
+    let mut sorted = res.clone();
+    sorted.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    let med = sorted[sorted.len() / 2];
+    let (worst, wv) = res
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    if wv > 3.0 * med && wv > 0.5 && pts.len() > 4 {
+        pts.remove(worst);
+        let (_, sl2) = fit(&pts)?;
+        return Some((cc, sl2));
+    }
+    Some((cc, sl))
+}
+
+/// `img` sheared along the columns: `out(c, r) = img(c, r + s (c - cc))`
+/// (linear interpolation along the column, rows clamped).
+fn shear_rows(img: &GrayF32, s: f64, cc: f64) -> GrayF32 {
+    let (w, h) = img.dimensions();
+    let v = img.as_raw();
+    GrayF32::from_fn(w, h, |c, r| {
+        let y = (r as f64 + s * (c as f64 - cc)).clamp(0.0, (h - 1) as f64);
+        let y0 = y.floor() as u32;
+        let y1 = (y0 + 1).min(h - 1);
+        let f = (y - y0 as f64) as f32;
+        image::Luma([(1.0 - f) * v[(y0 * w + c) as usize] + f * v[(y1 * w + c) as usize]])
+    })
+}
+
+/// A mask sheared like [`shear_rows`] (nearest row).
+fn shear_mask(mask: &GrayImage, s: f64, cc: f64) -> GrayImage {
+    let (w, h) = mask.dimensions();
+    GrayImage::from_fn(w, h, |c, r| {
+        let y = (r as f64 + s * (c as f64 - cc)).round();
+        if y < 0.0 || y >= h as f64 {
+            image::Luma([0])
+        } else {
+            *mask.get_pixel(c, y as u32)
+        }
+    })
+}
+
 /// Remove particles stuck to the bottom (step 5): flat 1-D opening of the
 /// bottom profile with half-width `radius_px`; bumps lowered by at least
 /// `min_height_px` are cut off. Returns the cleaned mask and, per column, whether
@@ -1552,29 +1659,34 @@ fn chroma_edge_points(
         .collect()
 }
 
-/// Sutherland-Hodgman clip of a closed polygon to the half-plane `row >= top`.
-fn clip_below(pts: &[[f64; 2]], top: f64) -> Vec<[f64; 2]> {
+/// Sutherland-Hodgman clip of a closed polygon to the half-plane below the
+/// top line, `row >= top(col)` (`top` affine in the column).
+fn clip_below(pts: &[[f64; 2]], top: &dyn Fn(f64) -> f64) -> Vec<[f64; 2]> {
     let n = pts.len();
+    let g = |p: [f64; 2]| p[1] - top(p[0]);
     let mut out = Vec::with_capacity(n + 4);
     for i in 0..n {
         let a = pts[i];
         let b = pts[(i + 1) % n];
-        let (ain, bin) = (a[1] >= top, b[1] >= top);
+        let (ga, gb) = (g(a), g(b));
+        let (ain, bin) = (ga >= 0.0, gb >= 0.0);
         if ain {
             out.push(a);
         }
         if ain != bin {
-            let t = (top - a[1]) / (b[1] - a[1]);
-            out.push([a[0] + t * (b[0] - a[0]), top]);
+            let t = ga / (ga - gb);
+            let x = a[0] + t * (b[0] - a[0]);
+            out.push([x, top(x)]);
         }
     }
     out
 }
 
-/// Close the contour along the top surface row: drop the points of the top
-/// edge and of the walls within the blur zone of the glue (`is_top`), extend
-/// the two wall ends vertically above `top`, and clip at `row = top`.
-fn close_at_top(pts: &[[f64; 2]], is_top: &[bool], top: f64) -> Vec<[f64; 2]> {
+/// Close the contour along the top surface line `row = top(col)`: drop the
+/// points of the top edge and of the walls within the blur zone of the glue
+/// (`is_top`), extend the two wall ends vertically above the line, and clip
+/// there.
+fn close_at_top(pts: &[[f64; 2]], is_top: &[bool], top: &dyn Fn(f64) -> f64) -> Vec<[f64; 2]> {
     let n = pts.len();
     let Some(first_top) = is_top.iter().position(|&t| t) else {
         return clip_below(pts, top);
@@ -1597,9 +1709,9 @@ fn close_at_top(pts: &[[f64; 2]], is_top: &[bool], top: f64) -> Vec<[f64; 2]> {
     }
     let mut poly = Vec::with_capacity(chain.len() + 2);
     let (f, l) = (chain[0], *chain.last().expect("non-empty"));
-    poly.push([f[0], top - 1.0]);
+    poly.push([f[0], top(f[0]) - 1.0]);
     poly.extend_from_slice(&chain);
-    poly.push([l[0], top - 1.0]);
+    poly.push([l[0], top(l[0]) - 1.0]);
     clip_below(&poly, top)
 }
 
@@ -1784,12 +1896,42 @@ pub(crate) fn contour_robust(
     lap("threshold", &mut walls);
 
     // 4. Top surface: given or detected; cut the region there.
+    // A tilted top (a camera not level with the rig) is found per column
+    // band; if it moves by a quarter pixel or more over the block, the top
+    // is placed on the sheared image (the top edge made level) and the
+    // region is cut and the contour closed along the tilted line.
     let region_img = to_gray_image(&region, rw, rh);
-    let top_local = match p.top_y_px {
-        Some(t) => t - ry0 as f64,
-        None => detect_top_surface(&gray, &region_img, seed_local)
-            .ok_or_else(|| no_block("the top surface could not be found above the seed"))?,
+    let no_top = || no_block("the top surface could not be found above the seed");
+    let (top_local, top_slope, top_cc) = match p.top_y_px {
+        Some(t) => (t - ry0 as f64, 0.0, seed_local.0 as f64),
+        None => {
+            let tilt = detect_top_tilt(&gray, &region_img, seed_local);
+            let (cc, sl) = tilt.unwrap_or((seed_local.0 as f64, 0.0));
+            let (mut c_lo, mut c_hi) = (usize::MAX, 0usize);
+            for (i, &v) in region.iter().enumerate() {
+                if v {
+                    c_lo = c_lo.min(i % rwu);
+                    c_hi = c_hi.max(i % rwu);
+                }
+            }
+            let half = 0.5 * c_hi.saturating_sub(c_lo) as f64;
+            if (sl * half).abs() >= 0.25 {
+                let g2 = shear_rows(&gray, sl, cc);
+                let m2 = shear_mask(&region_img, sl, cc);
+                let sr = (seed_local.1 as f64 - sl * (seed_local.0 as f64 - cc))
+                    .clamp(0.0, (rhu - 1) as f64) as u32;
+                let t = detect_top_surface(&g2, &m2, (seed_local.0, sr)).ok_or_else(no_top)?;
+                (t, sl, cc)
+            } else {
+                (
+                    detect_top_surface(&gray, &region_img, seed_local).ok_or_else(no_top)?,
+                    0.0,
+                    cc,
+                )
+            }
+        }
     };
+    let top_at = |c: f64| top_local + top_slope * (c - top_cc);
     if top_local >= seed_local.1 as f64 {
         return Err(ContourError::BadTopSurface {
             top_y: top_local + ry0 as f64,
@@ -1799,9 +1941,11 @@ pub(crate) fn contour_robust(
             ),
         });
     }
-    let cut = (top_local.floor() - 1.0).max(0.0) as usize;
-    for v in region.iter_mut().take(cut.min(rhu) * rwu) {
-        *v = false;
+    for c in 0..rwu {
+        let cut = ((top_at(c as f64).floor() - 1.0).max(0.0) as usize).min(rhu);
+        for r in 0..cut {
+            region[r * rwu + c] = false;
+        }
     }
     keep_component(&mut region, rwu, rhu, seed_i);
     fill_holes_bool(&mut region, rwu, rhu);
@@ -1817,13 +1961,10 @@ pub(crate) fn contour_robust(
     )
     .filter(|c| c.usable());
     if let Some(cue) = &cue {
-        let r_min = ((top_local + 2.0 + 4.0 * rp.edge_sigma_px as f64)
-            .ceil()
-            .max(0.0) as usize)
-            .min(rhu);
+        let margin = 2.0 + 4.0 * rp.edge_sigma_px as f64;
         let mut trimmed = region.clone();
-        for (i, v) in trimmed.iter_mut().enumerate().skip(r_min * rwu) {
-            if *v && cue.board_like(i) {
+        for (i, v) in trimmed.iter_mut().enumerate() {
+            if *v && ((i / rwu) as f64) >= top_at((i % rwu) as f64) + margin && cue.board_like(i) {
                 *v = false;
             }
         }
@@ -1857,7 +1998,7 @@ pub(crate) fn contour_robust(
         draw::tint(&mut im, &region, [0, 120, 255], 0.3);
         draw::polyline(
             &mut im,
-            &[[0.0, top_local], [rw as f64, top_local]],
+            &[[0.0, top_at(0.0)], [rw as f64, top_at(rw as f64)]],
             [255, 0, 0],
             false,
         );
@@ -1999,7 +2140,8 @@ pub(crate) fn contour_robust(
             // Upward normal <=> the tangent runs towards -column (world CCW).
             let up = (a[0] - b[0]) > 0.7 * ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
             // The top edge, and the walls within the blur zone of the glue.
-            (up && base[i][1] < top_local + 2.5) || base[i][1] < top_local + top_zone
+            let t = top_at(base[i][0]);
+            (up && base[i][1] < t + 2.5) || base[i][1] < t + top_zone
         })
         .collect();
     // Above the straight part of each wall, points that stand out of the
@@ -2027,7 +2169,7 @@ pub(crate) fn contour_robust(
             }
         }
     }
-    let closed = close_at_top(&refined, &is_top, top_local);
+    let closed = close_at_top(&refined, &is_top, &top_at);
     let points: Vec<[f64; 2]> = closed
         .iter()
         .map(|q| [q[0] + rx0 as f64, q[1] + ry0 as f64])
@@ -2069,6 +2211,8 @@ pub(crate) fn contour_robust(
         stage_wall_s: walls,
         block_mask_bbox: mb,
         top_y_px: top_local + ry0 as f64,
+        top_slope,
+        top_col_px: top_cc + rx0 as f64,
         seed_px: [
             seed_local.0 as f64 + rx0 as f64,
             seed_local.1 as f64 + ry0 as f64,
@@ -2300,6 +2444,47 @@ mod tests {
         }
         let t = detect_top_surface(&sm, &mask, (40, 40)).unwrap();
         assert!((t - 20.5).abs() < 0.05, "{t}");
+    }
+
+    #[test]
+    fn tilted_top_surface_slope_and_row_are_found() {
+        // Bright above the line row = 30.4 + 0.03 (col - 100), rubber below,
+        // exact coverage per pixel, blurred by sigma 1.2 px.
+        let (w, h) = (200u32, 90u32);
+        let line = |c: f64| 30.4 + 0.03 * (c - 100.0);
+        let sharp = GrayF32::from_fn(w, h, |c, r| {
+            // Fraction of the pixel's rows [r - 0.5, r + 0.5] below the line.
+            let k = ((r as f64 + 0.5) - line(c as f64)).clamp(0.0, 1.0) as f32;
+            image::Luma([0.8 - 0.7 * k])
+        });
+        let sm = gaussian(&sharp, 1.2);
+        let mut mask = GrayImage::new(w, h);
+        for c in 20..180 {
+            for r in (line(c as f64).ceil() as u32)..80 {
+                mask.put_pixel(c, r, image::Luma([255]));
+            }
+        }
+        let (cc, sl) = detect_top_tilt(&sm, &mask, (100, 60)).unwrap();
+        assert!((sl - 0.03).abs() < 2e-3, "slope {sl}");
+        assert!((cc - 99.5).abs() < 1.0, "{cc}");
+        let t = detect_top_surface(
+            &shear_rows(&sm, sl, cc),
+            &shear_mask(&mask, sl, cc),
+            (100, 60),
+        )
+        .unwrap();
+        assert!((t - line(cc)).abs() < 0.1, "top {t} vs {}", line(cc));
+        // The closing follows the line: a square clipped by it.
+        let sq = vec![[50.0, 10.0], [50.0, 70.0], [150.0, 70.0], [150.0, 10.0]];
+        let clipped = clip_below(&sq, &line);
+        for q in &clipped {
+            assert!(q[1] >= line(q[0]) - 1e-9);
+        }
+        let on_line = clipped
+            .iter()
+            .filter(|q| (q[1] - line(q[0])).abs() < 1e-9)
+            .count();
+        assert_eq!(on_line, 2);
     }
 
     #[test]
