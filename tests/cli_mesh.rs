@@ -58,7 +58,10 @@ fn contour_and_block_to_mesh_files() {
     assert_eq!(j["nodes"], 260);
     assert_eq!(j["elements"], 225);
     assert!(j["min_scaled_jacobian"].as_f64().unwrap() >= 0.5);
-    assert!(j["max_aspect_ratio"].as_f64().unwrap() < 2.0);
+    // Graded sides (geometry::seed): the elements at the rounded corners
+    // are up to ~1:3.5 (a short side edge on the fillet under a d = l/25
+    // contact edge); the quality limit is 20.
+    assert!(j["max_aspect_ratio"].as_f64().unwrap() < 5.0);
     let dev = j["spline_max_dev_mm"].as_f64().unwrap();
     let rms = j["spline_rms_dev_mm"].as_f64().unwrap();
     assert!(rms > 0.0 && rms < dev && dev < 0.1, "{dev} {rms}");

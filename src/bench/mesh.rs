@@ -229,6 +229,46 @@ pub fn synth_contours() -> Result<Vec<(String, Contour, f64)>> {
     Ok(v)
 }
 
+/// Worst figures of one density over all benchmark contours.
+struct Worst {
+    meshed: usize,
+    failed: usize,
+    min_sj: f64,
+    max_bnd: f64,
+    max_top_y: f64,
+    area: f64,
+    area_case: String,
+}
+
+impl Worst {
+    fn new() -> Self {
+        Worst {
+            meshed: 0,
+            failed: 0,
+            min_sj: f64::INFINITY,
+            max_bnd: 0.0,
+            max_top_y: 0.0,
+            area: 0.0,
+            area_case: String::new(),
+        }
+    }
+
+    fn add(&mut self, name: &str, m: &crate::mesh::StructuredMesh, b: &crate::mesh::BoundaryFit) {
+        self.meshed += 1;
+        self.min_sj = self.min_sj.min(m.quality.min_scaled_jacobian);
+        self.max_bnd = self.max_bnd.max(b.max_node_dev_mm);
+        if let Some(top) = m.mesh.node_set("top") {
+            for &n in top {
+                self.max_top_y = self.max_top_y.max(m.mesh.nodes[n][1].abs());
+            }
+        }
+        if b.area_rel_error.abs() >= self.area.abs() {
+            self.area = b.area_rel_error;
+            self.area_case = name.to_string();
+        }
+    }
+}
+
 /// Run the benchmark.
 pub fn run(args: &Args) -> Result<()> {
     let r = args.repeats.max(1);
@@ -249,6 +289,8 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let params = MeshParams::default();
     let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
+    let mut worst = [Worst::new(), Worst::new(), Worst::new()];
+    let densities = [(25, 9), (32, 8), (54, 19)];
     for (name, c) in bench_contours() {
         println!();
         let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
@@ -280,8 +322,8 @@ pub fn run(args: &Args) -> Result<()> {
             "area err",
             "tiling"
         );
-        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
-            let sp = SeedParams { nx, ny };
+        for (k, &(nx, ny)) in densities.iter().enumerate() {
+            let sp = SeedParams::counts(nx, ny);
             let (t_mesh, t_min, res) = time_ms_min(r, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
@@ -299,6 +341,7 @@ pub fn run(args: &Args) -> Result<()> {
                 best_1026
             };
             let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+            worst[k].add(&name, &m, &b);
             println!(
                 "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
                 format!("{nx} x {ny}"),
@@ -349,8 +392,8 @@ pub fn run(args: &Args) -> Result<()> {
         let mut row = Vec::new();
         let mut t1026 = 0.0;
         let mut bnd: f64 = 0.0;
-        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
-            let sp = SeedParams { nx, ny };
+        for (k, &(nx, ny)) in densities.iter().enumerate() {
+            let sp = SeedParams::counts(nx, ny);
             let reps = if nx == 54 { r } else { 1 };
             let (t, tmin, res) = time_ms_min(reps, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
@@ -360,6 +403,7 @@ pub fn run(args: &Args) -> Result<()> {
             match res {
                 Ok(m) => {
                     let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                    worst[k].add(&name, &m, &b);
                     bnd = bnd.max(b.max_node_dev_mm);
                     row.push(format!(
                         "{:>6.3} {:>+8.4}%",
@@ -367,7 +411,10 @@ pub fn run(args: &Args) -> Result<()> {
                         100.0 * b.area_rel_error
                     ));
                 }
-                Err(e) => row.push(format!("FAILED: {e}")),
+                Err(e) => {
+                    worst[k].failed += 1;
+                    row.push(format!("FAILED: {e}"))
+                }
             }
             if nx == 54 {
                 t1026 = t;
@@ -389,6 +436,14 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     println!();
+    println!("all contours (3 analytic + 20 generated), per density:");
+    for (w, (nx, ny)) in worst.iter().zip(densities) {
+        println!(
+            "  {nx} x {ny}: {} valid, {} failed; min SJ {:.3}; boundary nodes <= {:.1e} mm from the spline; top nodes |y| <= {:.1e} mm; worst area error {:+.4}% ({})",
+            w.meshed, w.failed, w.min_sj, w.max_bnd, w.max_top_y, 100.0 * w.area, w.area_case
+        );
+    }
+    println!();
     println!(
         "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour, fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
@@ -398,7 +453,7 @@ pub fn run(args: &Args) -> Result<()> {
             .unwrap_or_else(|| "?".into())
     );
     println!(
-        "mesh ms = edge seeding + Coons + Winslow smoothing with sliding sides + quality check"
+        "mesh ms = edge seeding (corners, graded sides) + Coons + Winslow smoothing with sliding sides + quality check"
     );
     println!("min SJ = min scaled Jacobian; AR = longest/shortest edge; bnd dev = max distance of a boundary node from the spline");
     println!("area err = (mesh area - spline area) / spline area (straight edges); tiling = mesh area + chord segments - spline area, mm^2");

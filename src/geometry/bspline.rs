@@ -39,6 +39,25 @@
 //! cuts off `w_j << 1`; `lambda` is searched again so that the budget `s` is
 //! still met exactly (the smoothing moves from the corners to the sides).
 //!
+//! **Glued top.** The top of a block contour is the glued surface, the line
+//! y = 0 by the project's convention (the contour stage closes the contour
+//! along it), with sharp corners where the sides meet it. A periodic cubic
+//! rounds those corners (by ~0.02-0.06 mm on noisy contours), so the fit
+//! constrains them instead (`glued_top`, default on, when the contour has
+//! such a run, see [`find_glued_top`]): the parametrisation starts at the
+//! top-right corner (knot 0) and the top-left corner is moved onto the knot
+//! `kb` nearest its chord-length parameter; the control points of the top
+//! spans (`c_0 ..= c_{kb+2}`) have `y` fixed on the top line; and the three
+//! control points around each corner knot are one unknown point,
+//! `c_k = c_{k+1} = c_{k+2} = P`, so the curve passes through `P` with a
+//! corner, the spans on both sides being straight (the uniform-knot
+//! equivalent of a triple knot; [`BSpline::sharp_corners`]). The second
+//! differences that straddle a corner get no penalty. The corner `P` is
+//! then the intersection of the fitted side with the top line, and every
+//! point of the spline between the corners lies on the top line exactly.
+//! The constrained normal equations are two sparse SPD systems, for x (with
+//! the merged corner unknowns) and for y (top values eliminated).
+//!
 //! Default budget: `s = m sigma^2` (m points) with the noise level `sigma`
 //! estimated from the data (median of the normal components of second
 //! differences, `sigma = MAD / 0.6745 / sqrt(6)`, at least
@@ -71,6 +90,9 @@ pub struct SmoothingParams {
     pub max_knots: usize,
     /// Refits with a locally relaxed penalty at systematic misfit (corners).
     pub adaptive_passes: usize,
+    /// Fit the glued top (a straight horizontal run of contour points, see
+    /// the module doc) as an exact line with sharp corners.
+    pub glued_top: bool,
 }
 
 impl Default for SmoothingParams {
@@ -82,6 +104,7 @@ impl Default for SmoothingParams {
             points_per_knot: 2.0,
             max_knots: 4000,
             adaptive_passes: 2,
+            glued_top: true,
         }
     }
 }
@@ -93,6 +116,9 @@ pub struct BSpline {
     coef: Vec<[f64; 2]>,
     /// Cumulative arc length at the span starts, `arc[n]` = total length.
     arc: Vec<f64>,
+    /// Parameters of the sharp corners (knots `k / n` with the triple
+    /// control point `c_k = c_{k+1} = c_{k+2}`), ascending.
+    sharp: Vec<f64>,
 }
 
 /// Result of [`fit_smoothing_spline`].
@@ -158,9 +184,15 @@ impl BSpline {
             "a periodic cubic B-spline needs >= 4 control points"
         );
         let n = coef.len();
+        let sharp = (0..n)
+            .filter(|&k| coef[k] == coef[(k + 1) % n] && coef[k] == coef[(k + 2) % n])
+            .filter(|&k| coef[(k + n - 1) % n] != coef[k])
+            .map(|k| k as f64 / n as f64)
+            .collect();
         let mut s = BSpline {
             coef,
             arc: vec![0.0; n + 1],
+            sharp,
         };
         for i in 0..n {
             let a = i as f64 / n as f64;
@@ -173,6 +205,16 @@ impl BSpline {
     /// Control points.
     pub fn control_points(&self) -> &[[f64; 2]] {
         &self.coef
+    }
+
+    /// Parameters (in [0, 1)) of the sharp corners: knots `k / n` where three
+    /// consecutive control points coincide, `c_k = c_{k+1} = c_{k+2} = P`.
+    /// There `S(k / n) = P` and the two spans that meet at `P` are straight
+    /// segments towards `c_{k-1}` and `c_{k+3}`, so the curve has a corner
+    /// at `P` (the uniform-knot form of a triple knot). The glued-top fit
+    /// (module doc) puts one at each end of the top line.
+    pub fn sharp_corners(&self) -> &[f64] {
+        &self.sharp
     }
 
     /// Number of knot spans.
@@ -437,6 +479,50 @@ pub fn estimate_noise(pts: &[[f64; 2]]) -> f64 {
     *med / 0.6745 / 6f64.sqrt()
 }
 
+/// The glued-top constraint of the fit (module doc): the top-right corner
+/// is knot 0, the top-left corner knot `kb`; control points `0 ..= kb + 2`
+/// have `y = y`, and `c_0 = c_1 = c_2`, `c_kb = c_kb+1 = c_kb+2`.
+#[derive(Debug, Clone, Copy)]
+struct GluedTop {
+    kb: usize,
+    y: f64,
+}
+
+/// Unknowns of the constrained fit: x and y unknown index per control point
+/// (`None` = y fixed at the top line).
+struct Unknowns {
+    x: Vec<usize>,
+    nx: usize,
+    y: Vec<Option<usize>>,
+    ny: usize,
+}
+
+impl Unknowns {
+    fn new(n: usize, top: &GluedTop) -> Self {
+        let mut x = vec![0usize; n];
+        let mut nx = 2;
+        for (j, v) in x.iter_mut().enumerate() {
+            *v = if j <= 2 {
+                0
+            } else if (top.kb..=top.kb + 2).contains(&j) {
+                1
+            } else {
+                nx += 1;
+                nx - 1
+            };
+        }
+        let mut y = vec![None; n];
+        let mut ny = 0;
+        for (j, v) in y.iter_mut().enumerate() {
+            if j > top.kb + 2 {
+                *v = Some(ny);
+                ny += 1;
+            }
+        }
+        Unknowns { x, nx, y, ny }
+    }
+}
+
 struct Design {
     n: usize,
     /// (span, weights) per data point.
@@ -445,10 +531,14 @@ struct Design {
     btb: Vec<[f64; 7]>,
     rhs: Mat<f64>,
     symbolic: OnceLock<SymbolicLlt<usize>>,
+    /// Glued-top constraint, its unknowns and the symbolic factorisations of
+    /// the x and y systems.
+    top: Option<(GluedTop, Unknowns)>,
+    symbolic_xy: [OnceLock<SymbolicLlt<usize>>; 2],
 }
 
 impl Design {
-    fn new(pts: &[[f64; 2]], t: &[f64], n: usize) -> Self {
+    fn new(pts: &[[f64; 2]], t: &[f64], n: usize, top: Option<GluedTop>) -> Self {
         let mut rows = Vec::with_capacity(pts.len());
         let mut btb = vec![[0.0; 7]; n];
         let mut rhs = Mat::<f64>::zeros(n, 2);
@@ -473,6 +563,8 @@ impl Design {
             btb,
             rhs,
             symbolic: OnceLock::new(),
+            top: top.map(|g| (g, Unknowns::new(n, &g))),
+            symbolic_xy: [OnceLock::new(), OnceLock::new()],
         }
     }
 
@@ -492,6 +584,9 @@ impl Design {
                     band[row][3 + b - a] += lambda * wj * v[a] * v[b];
                 }
             }
+        }
+        if let Some((top, unk)) = &self.top {
+            return self.solve_glued(&band, top, unk, lambda);
         }
         // Fixed pattern (all 7 band entries) so the symbolic factorisation is reused.
         let mut trip = Vec::with_capacity(7 * n);
@@ -523,6 +618,73 @@ impl Design {
             .map_err(|e| fail(format!("{e:?}")))?;
         let x = llt.solve(&self.rhs);
         Ok((0..n).map(|j| [x[(j, 0)], x[(j, 1)]]).collect())
+    }
+
+    /// The normal equations under the glued-top constraint: with `c = T z + f`
+    /// (T merges the corner triples, f holds the fixed top y), the x and y
+    /// systems `T^T A T z = T^T (B^T p - A f)` are separate sparse SPD systems.
+    fn solve_glued(
+        &self,
+        band: &[[f64; 7]],
+        top: &GluedTop,
+        unk: &Unknowns,
+        lambda: f64,
+    ) -> Result<Vec<[f64; 2]>, GeometryError> {
+        let n = self.n;
+        let fail = |why: String| {
+            GeometryError::Param {
+            name: "smoothing",
+            value: format!("lambda = {lambda:e}"),
+            reason: format!(
+                "the normal equations of the glued-top spline fit are singular ({why}); use more contour points"
+            ),
+        }
+        };
+        let mut tx = Vec::with_capacity(7 * n);
+        let mut ty = Vec::with_capacity(7 * n);
+        let mut rx = Mat::<f64>::zeros(unk.nx, 1);
+        let mut ry = Mat::<f64>::zeros(unk.ny, 1);
+        for (r, row) in band.iter().enumerate() {
+            rx[(unk.x[r], 0)] += self.rhs[(r, 0)];
+            if let Some(a) = unk.y[r] {
+                ry[(a, 0)] += self.rhs[(r, 1)];
+            }
+            for (o, v) in row.iter().enumerate() {
+                let c = (r + n + o - 3) % n;
+                tx.push(Triplet::new(unk.x[r], unk.x[c], *v));
+                if let Some(a) = unk.y[r] {
+                    match unk.y[c] {
+                        Some(b) => ty.push(Triplet::new(a, b, *v)),
+                        None => ry[(a, 0)] -= v * top.y,
+                    }
+                }
+            }
+        }
+        let mut sol = Vec::with_capacity(2);
+        for (k, (m, trip, rhs)) in [(unk.nx, tx, rx), (unk.ny, ty, ry)].into_iter().enumerate() {
+            let a = SparseColMat::<usize, f64>::try_new_from_triplets(m, m, &trip)
+                .map_err(|e| fail(format!("{e:?}")))?;
+            let symbolic = match self.symbolic_xy[k].get() {
+                Some(s) => s.clone(),
+                None => {
+                    let s = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+                        .map_err(|e| fail(format!("{e:?}")))?;
+                    let _ = self.symbolic_xy[k].set(s.clone());
+                    s
+                }
+            };
+            let llt = Llt::try_new_with_symbolic(symbolic, a.as_ref(), Side::Lower)
+                .map_err(|e| fail(format!("{e:?}")))?;
+            sol.push(llt.solve(&rhs));
+        }
+        Ok((0..n)
+            .map(|j| {
+                [
+                    sol[0][(unk.x[j], 0)],
+                    unk.y[j].map_or(top.y, |a| sol[1][(a, 0)]),
+                ]
+            })
+            .collect())
     }
 
     /// Mean squared residual of the data in spans `j-2 ..= j+2`, per control point `j`
@@ -657,6 +819,91 @@ fn densify(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
     out
 }
 
+/// Parametric position (in spans from the corner) at arc length `a` from a
+/// sharp corner of a uniform cubic B-spline whose straight control polygon
+/// starts with the triple point: with `c_0 = c_1 = c_2 = P`, `c_{2+i} = P - i delta e`
+/// the curve is `P - delta tau^3 / 6 e` on the first span, `P - delta (1 + 3v +
+/// 3v^2 - v^3) / 6 e` (`v = tau - 1`) on the second and `P - delta (tau - 1) e`
+/// from the third on: the corner compresses the first two spans into one
+/// span length `delta`. Inverse of that arc-length profile.
+fn corner_tau(a: f64, delta: f64) -> f64 {
+    let x = a / delta;
+    if x >= 1.0 {
+        return x + 1.0;
+    }
+    if x <= 1.0 / 6.0 {
+        return (6.0 * x).cbrt();
+    }
+    // Second span: 1 + 3v + 3v^2 - v^3 = 6x, increasing on [0, 1].
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for _ in 0..60 {
+        let v = 0.5 * (lo + hi);
+        if 1.0 + 3.0 * v + 3.0 * v * v - v * v * v < 6.0 * x {
+            lo = v;
+        } else {
+            hi = v;
+        }
+    }
+    1.0 + 0.5 * (lo + hi)
+}
+
+/// Parameters (in spans, `0 ..= spans`) of points at cumulative arc lengths
+/// `a` (`0 ..= len`) along a piece between two sharp corners that is `spans`
+/// knot spans long: the corner profile of [`corner_tau`] at both ends,
+/// uniform in between.
+fn between_corners(a: f64, len: f64, spans: usize) -> f64 {
+    let delta = len / (spans as f64 - 2.0);
+    if a <= 0.5 * len {
+        corner_tau(a, delta)
+    } else {
+        spans as f64 - corner_tau(len - a, delta)
+    }
+}
+
+/// The glued top of a block contour (module doc): the run of consecutive
+/// points on one horizontal line (within 1e-9 of the contour's size) that
+/// spans the largest x-extent, traversed in -x (the top of a counter-clockwise
+/// block), at least a quarter of the contour's width long and within 5 % of
+/// its height from the highest point. Returns its first (top-right corner)
+/// and last (top-left corner) point index; `None` if there is no such run
+/// (an ellipse, a contour with a noisy top).
+fn find_glued_top(pts: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let m = pts.len();
+    if m < 8 {
+        return None;
+    }
+    let b = Contour {
+        points: pts.to_vec(),
+    }
+    .bbox();
+    let (w, h) = (b[2] - b[0], b[3] - b[1]);
+    let tol = 1e-9 * (w + h);
+    let flat = |k: usize| (pts[(k + 1) % m][1] - pts[k][1]).abs() <= tol;
+    // Start scanning after a segment that is not horizontal.
+    let start = (0..m).find(|&k| !flat(k))? + 1;
+    let mut best: Option<(usize, usize, f64)> = None;
+    let mut k = 0;
+    while k < m {
+        let i = (start + k) % m;
+        if !flat(i) {
+            k += 1;
+            continue;
+        }
+        let mut len = 0;
+        while k + len < m && flat((start + k + len) % m) {
+            len += 1;
+        }
+        let last = (i + len) % m;
+        let extent = pts[i][0] - pts[last][0];
+        if best.is_none_or(|(_, _, e)| extent > e) {
+            best = Some((i, last, extent));
+        }
+        k += len;
+    }
+    let (first, last, extent) = best?;
+    (extent >= 0.25 * w && pts[first][1] >= b[3] - 0.05 * h).then_some((first, last))
+}
+
 /// Fit the smoothing spline to a closed contour (see the module doc).
 /// Errors: invalid or too small contour, self-intersection, bad parameters.
 pub fn fit_smoothing_spline(
@@ -682,20 +929,68 @@ pub fn fit_smoothing_spline(
             });
         }
     }
-    let c = Contour::new(densify(&contour.deduplicated().points));
+    let mut c = Contour::new(densify(&contour.deduplicated().points));
+    let top_run = if params.glued_top {
+        find_glued_top(&c.points)
+    } else {
+        None
+    };
+    if let Some((first, _)) = top_run {
+        // Start the parametrisation at the top-right corner (knot 0).
+        c.points.rotate_left(first);
+    }
     let pts = &c.points;
     let m = pts.len();
-    let t = chord_length_params(pts);
+    let mut t = chord_length_params(pts);
     let n =
         ((m as f64 / params.points_per_knot).round() as usize).clamp(8, params.max_knots.max(8));
+    // Glued top: the top-left corner point goes to the knot nearest its
+    // chord-length parameter, so both corners sit on knots, and the points of
+    // the top and of the rest get the parameters that a straight piece ending
+    // in two sharp corners has (`between_corners`): the triple point
+    // compresses the two spans next to a corner into one span length, and
+    // chord-length parameters there would ask for tangential positions the
+    // curve cannot give and pull the corner along the top.
+    let glued = top_run.and_then(|(first, last)| {
+        let e = (last + m - first) % m;
+        let te = t[e];
+        let kb = (te * n as f64).round() as usize;
+        if kb < 4 || kb + 6 > n || te <= 0.0 || te >= 1.0 {
+            return None;
+        }
+        let tb = kb as f64 / n as f64;
+        let nf = n as f64;
+        for (k, tk) in t.iter_mut().enumerate() {
+            *tk = if k <= e {
+                between_corners(*tk, te, kb) / nf
+            } else {
+                tb + between_corners(*tk - te, 1.0 - te, n - kb) / nf
+            };
+        }
+        Some(GluedTop { kb, y: pts[0][1] })
+    });
     let sigma = params
         .sigma_mm
         .unwrap_or_else(|| estimate_noise(pts).max(params.sigma_floor_mm));
     let s = params.smoothing.unwrap_or(m as f64 * sigma * sigma);
-    let design = Design::new(pts, &t, n);
+    let design = Design::new(pts, &t, n, glued);
     let scale = m as f64 / n as f64;
+    // No penalty across a sharp corner: the second differences centred on
+    // the first and last control point of each corner triple would pull the
+    // straight pieces into the corner.
+    let mask = |w: &mut [f64]| {
+        if let Some(g) = glued {
+            for k in [0, g.kb] {
+                for d in 0..3 {
+                    w[(k + d) % n] = 0.0;
+                }
+            }
+        }
+    };
     let mut w = vec![1.0; n];
+    mask(&mut w);
     let mut result = search_lambda(&design, pts, &w, s, scale)?;
+
     // Locally relaxed penalty (see the module doc): where the residuals are
     // systematically above the noise (a sharp corner rounded off), the
     // penalty weight drops, then lambda is searched again for the budget.
@@ -712,6 +1007,7 @@ pub fn fit_smoothing_spline(
         for (wj, b) in w.iter_mut().zip(&misfit) {
             *wj = 1.0 / (1.0 + b / (4.0 * sigma2));
         }
+        mask(&mut w);
         result = search_lambda(&design, pts, &w, s, scale)?;
     }
     let (coef, rss, best_lg) = result;
@@ -753,9 +1049,9 @@ mod tests {
 
     /// A block outline traced densely on three sides and closed along the top
     /// by a single 30 mm segment (as a photo contour is): the fitted region
-    /// must stay the block: area within 0.1 %, top within 0.05 mm of y = 0
-    /// (the cubic overshoots the sharp 90 degree corners by ~0.02 mm; without
-    /// densifying, the unsupported top span bulged by several mm).
+    /// must stay the block: area within 0.1 %, top exactly on y = 0 with
+    /// sharp corners at (0, 0) and (30, 0) (glued-top fit; without densifying,
+    /// the unsupported top span bulged by several mm).
     #[test]
     fn sparse_straight_side_does_not_bulge() {
         let (l, h, d) = (30.0, 11.0, 0.025);
@@ -777,10 +1073,103 @@ mod tests {
         assert!((area - l * h).abs() / (l * h) < 1e-3, "area {area}");
         let b = fit.spline.bbox();
         assert!(
-            b[3].abs() < 0.05,
+            b[3].abs() < 1e-12,
             "top of the fitted region at y = {}",
             b[3]
         );
+        let corners: Vec<[f64; 2]> = fit
+            .spline
+            .sharp_corners()
+            .iter()
+            .map(|&t| fit.spline.eval(t))
+            .collect();
+        assert_eq!(corners.len(), 2, "{corners:?}");
+        for (c, x) in corners.iter().zip([l, 0.0]) {
+            assert!(c[1] == 0.0 && (c[0] - x).abs() < 1e-4, "{corners:?}");
+        }
+    }
+
+    /// Goal: the glued-top fit (module doc) of a noisy block has its top on
+    /// y = 0 exactly between two sharp corners, and each corner is where the
+    /// fitted side meets the top line: within a few noise sigmas of the true
+    /// corner, where the unconstrained periodic fit rounds the corner off by
+    /// several sigma. Sketch: 30 x 11 mm rectangle with the sides leaning
+    /// 1 degree outwards, 40 points per mm, normal scatter 0.005 mm on the
+    /// sides and the bottom, the top exact (as the contour stage closes it).
+    #[test]
+    fn glued_top_is_exact_with_sharp_corners_on_the_sides() {
+        let (l, h, d, sigma) = (30.0, 11.0, 0.025, 0.005);
+        let lean = 1f64.to_radians().tan();
+        let mut rng = 12345u64;
+        let mut normal = || {
+            let mut u = || {
+                rng ^= rng << 13;
+                rng ^= rng >> 7;
+                rng ^= rng << 17;
+                (rng >> 11) as f64 / (1u64 << 53) as f64 + 1e-12
+            };
+            let (a, b) = (u(), u());
+            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        };
+        let mut pts = Vec::new();
+        let n_side = (h / d) as usize;
+        let n_bot = (l / d) as usize;
+        for k in 0..n_side {
+            let y = -(k as f64) * d;
+            let e = if k == 0 { 0.0 } else { sigma * normal() };
+            pts.push([lean * y + e, y]);
+        }
+        let (x0, x1) = (-lean * h, l + lean * h);
+        for k in 0..n_bot {
+            let x = x0 + (x1 - x0) * k as f64 / n_bot as f64;
+            pts.push([x, -h + sigma * normal()]);
+        }
+        for k in 0..n_side {
+            let y = -h + k as f64 * d;
+            pts.push([l - lean * y + sigma * normal(), y]);
+        }
+        for k in 0..n_bot {
+            pts.push([l - l * k as f64 / n_bot as f64, 0.0]);
+        }
+        let c = Contour::new(pts);
+        let fit = fit_smoothing_spline(&c, &SmoothingParams::default()).unwrap();
+        let sp = &fit.spline;
+        let tc = sp.sharp_corners().to_vec();
+        assert_eq!(tc.len(), 2, "{tc:?}");
+        let (ca, cb) = (sp.eval(tc[0]), sp.eval(tc[1]));
+        // Top-right then top-left corner, both on y = 0, near the true corners.
+        assert!(ca[1] == 0.0 && cb[1] == 0.0, "{ca:?} {cb:?}");
+        eprintln!("corners {ca:?} {cb:?}");
+        assert!((ca[0] - l).abs() < sigma, "top-right corner {ca:?}");
+        assert!(cb[0].abs() < sigma, "top-left corner {cb:?}");
+        // The whole top between them is on the line.
+        for k in 1..200 {
+            let t = tc[0] + (tc[1] - tc[0]) * k as f64 / 200.0;
+            assert!(sp.eval(t)[1] == 0.0, "top at t = {t}: {:?}", sp.eval(t));
+        }
+        // The budget is still met, and the rest of the curve follows the data.
+        assert!(
+            (fit.rss - fit.smoothing).abs() < 1e-3 * fit.smoothing,
+            "{fit:?}"
+        );
+        assert!(fit.rms_dev_mm < 1.2 * sigma, "{}", fit.rms_dev_mm);
+        // Without the constraint the corner is rounded off below the top.
+        let free = fit_smoothing_spline(
+            &c,
+            &SmoothingParams {
+                glued_top: false,
+                ..SmoothingParams::default()
+            },
+        )
+        .unwrap();
+        assert!(free.spline.sharp_corners().is_empty());
+        let (t, _) = free.spline.closest([l, 0.0]);
+        let p = free.spline.eval(t);
+        let miss = (p[0] - l).hypot(p[1]);
+        assert!(miss > 3.0 * sigma, "unconstrained corner miss {miss}");
+        // A circle has no glued top.
+        let circ = fit_smoothing_spline(&circle(3.0, 300), &SmoothingParams::default()).unwrap();
+        assert!(circ.spline.sharp_corners().is_empty());
     }
 
     #[test]

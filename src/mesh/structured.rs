@@ -19,9 +19,13 @@
 //!    grid lines from folding on concave boundaries (a Laplace smoother can).
 //!    After each sweep the leading/trailing side nodes slide along the spline
 //!    towards the foot point of their inner neighbour (orthogonal grid lines
-//!    at the free sides), half-way blended with the arc midpoint of their side
-//!    neighbours. The contact surface and the top keep their equidistant seed
-//!    (the paper's d = l/25), which the FE contact uses.
+//!    at the free sides), half-way blended with their seeded position (so the
+//!    side grading of `geometry::seed` stays), within the middle half of their
+//!    neighbours' interval. The node next to each bottom corner does not
+//!    slide: with the first contact node it sets the corner element's angle,
+//!    bounded by the seed (Sec. 2.5.2, Fig. 12; `SeedParams::max_corner_angle_deg`).
+//!    The contact surface and the top keep their equidistant seed (the
+//!    paper's d = l/25, Fig. 11b), which the FE contact uses.
 //! 3. The smoothed grid is kept unless its minimum scaled Jacobian is below
 //!    that of the Coons grid (then the Coons grid is used); the result must
 //!    pass [`check_quad`].
@@ -162,18 +166,30 @@ fn coons(spline: &BSpline, seed: &EdgeSeed, nx: usize, ny: usize) -> Vec<[f64; 2
     p
 }
 
-/// Slide the interior nodes of one side (`params`, j = 1..ny-1) towards the
-/// foot points of their inner neighbours `inner(j)`.
-fn slide(spline: &BSpline, params: &mut [f64], inner: impl Fn(usize) -> [f64; 2]) -> Vec<[f64; 2]> {
+/// Slide the interior nodes `j = 2 .. ny-1` of one side (`params`) towards
+/// the foot points of their inner neighbours `inner(j)`, blended half-way
+/// with their seeded parameters `seeded[j]` (so the grading of the seed is
+/// kept) and kept within the middle half of their neighbours' interval.
+/// Node 1, next to the bottom corner, stays: with the first contact node it
+/// sets the corner element's angle (`geometry::seed`). Returns the positions
+/// of nodes `1 .. ny-1`.
+fn slide(
+    spline: &BSpline,
+    params: &mut [f64],
+    seeded: &[f64],
+    inner: impl Fn(usize) -> [f64; 2],
+) -> Vec<[f64; 2]> {
     let ny = params.len() - 1;
     let mut moved = Vec::with_capacity(ny.saturating_sub(1));
     for j in 1..ny {
-        let (a, c) = (params[j - 1], params[j + 1]);
-        let (lo, hi) = (a.min(c), a.max(c));
-        let (foot, _) = spline.project_from(inner(j), params[j]);
-        let target = 0.5 * foot + 0.25 * (a + c);
-        let margin = 0.25 * (hi - lo);
-        params[j] = target.clamp(lo + margin, hi - margin);
+        if j > 1 {
+            let (a, c) = (params[j - 1], params[j + 1]);
+            let (lo, hi) = (a.min(c), a.max(c));
+            let (foot, _) = spline.project_from(inner(j), params[j]);
+            let target = 0.5 * foot + 0.5 * seeded[j];
+            let margin = 0.25 * (hi - lo);
+            params[j] = target.clamp(lo + margin, hi - margin);
+        }
         moved.push(spline.eval(params[j]));
     }
     moved
@@ -259,8 +275,12 @@ pub fn structured_mesh(
             if params.slide_sides {
                 let before: Vec<[f64; 2]> =
                     (1..ny).flat_map(|j| [p[id(0, j)], p[id(nx, j)]]).collect();
-                let l = slide(spline, &mut seed_out.leading, |j| p[id(1, j)]);
-                let r = slide(spline, &mut seed_out.trailing, |j| p[id(nx - 1, j)]);
+                let l = slide(spline, &mut seed_out.leading, &seed.leading, |j| {
+                    p[id(1, j)]
+                });
+                let r = slide(spline, &mut seed_out.trailing, &seed.trailing, |j| {
+                    p[id(nx - 1, j)]
+                });
                 for j in 1..ny {
                     p[id(0, j)] = l[j - 1];
                     p[id(nx, j)] = r[j - 1];
