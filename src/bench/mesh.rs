@@ -157,17 +157,33 @@ fn time_ms<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, T) {
 }
 
 /// Median and minimum wall time (ms) of `repeats` runs, and the last result.
-fn time_ms_min<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
+fn time_ms_min<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, f64, T) {
+    let (med, min, _, r) = time_ms_cpu(repeats, f);
+    (med, min, r)
+}
+
+/// Median and minimum wall time, median on-CPU time of the thread (ms; NaN
+/// where `/proc/thread-self/schedstat` is missing) of `repeats` runs, and
+/// the last result. The on-CPU time does not count the waits for the core
+/// on a loaded machine.
+fn time_ms_cpu<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, f64, T) {
     let mut t = Vec::with_capacity(repeats);
+    let mut cpu = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
+        let c0 = crate::pipeline::photos::thread_cpu_s();
         let s = Instant::now();
         let r = f();
         t.push(s.elapsed().as_secs_f64() * 1e3);
+        let c1 = crate::pipeline::photos::thread_cpu_s();
+        cpu.push(match (c0, c1) {
+            (Some(a), Some(b)) => (b - a) * 1e3,
+            _ => f64::NAN,
+        });
         last = Some(r);
     }
     let min = t.iter().copied().fold(f64::INFINITY, f64::min);
-    (median(t), min, last.expect("at least one run"))
+    (median(t), min, median(cpu), last.expect("at least one run"))
 }
 
 /// The contour cases of the benchmark: (name, contour).
@@ -289,6 +305,7 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let params = MeshParams::default();
     let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
+    let mut worst_cpu_1026 = 0.0_f64;
     let mut worst = [Worst::new(), Worst::new(), Worst::new()];
     let densities = [(25, 9), (32, 8), (54, 19)];
     for (name, c) in bench_contours() {
@@ -324,13 +341,14 @@ pub fn run(args: &Args) -> Result<()> {
         );
         for (k, &(nx, ny)) in densities.iter().enumerate() {
             let sp = SeedParams::counts(nx, ny);
-            let (t_mesh, t_min, res) = time_ms_min(r, || {
+            let (t_mesh, t_min, t_cpu, res) = time_ms_cpu(r, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
             });
             let m = res?;
             worst_1026 = if nx == 54 {
+                worst_cpu_1026 = worst_cpu_1026.max(t_cpu);
                 worst_1026.max(t_mesh)
             } else {
                 worst_1026
@@ -395,7 +413,7 @@ pub fn run(args: &Args) -> Result<()> {
         for (k, &(nx, ny)) in densities.iter().enumerate() {
             let sp = SeedParams::counts(nx, ny);
             let reps = if nx == 54 { r } else { 1 };
-            let (t, tmin, res) = time_ms_min(reps, || {
+            let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
@@ -419,6 +437,7 @@ pub fn run(args: &Args) -> Result<()> {
             if nx == 54 {
                 t1026 = t;
                 worst_1026 = worst_1026.max(t);
+                worst_cpu_1026 = worst_cpu_1026.max(tcpu);
                 best_1026 = best_1026.min(tmin);
             }
         }
@@ -445,7 +464,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     println!();
     println!(
-        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour, fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
+        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour (on-CPU median {worst_cpu_1026:.3} ms), fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         std::fs::read_to_string("/proc/loadavg")
             .ok()

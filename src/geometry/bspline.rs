@@ -371,9 +371,16 @@ impl BSpline {
     /// (unwrapped, near `hint`) parameter and the distance. Steps are limited
     /// to one knot span, so the result is the local closest point.
     pub fn project_from(&self, p: [f64; 2], hint: f64) -> (f64, f64) {
+        self.project_steps(p, hint, 30)
+    }
+
+    /// [`BSpline::project_from`] with at most `steps` Newton steps (an
+    /// iterative smoother that projects the same node every sweep from its
+    /// last parameter needs only a few).
+    pub fn project_steps(&self, p: [f64; 2], hint: f64, steps: usize) -> (f64, f64) {
         let h = 1.0 / self.coef.len() as f64;
         let mut t = hint;
-        for _ in 0..30 {
+        for _ in 0..steps {
             let s = self.eval(t);
             let d = self.deriv(t);
             let dd = self.deriv2(t);

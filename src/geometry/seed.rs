@@ -188,11 +188,11 @@ fn equidistant(spline: &BSpline, a: f64, b: f64, k: usize) -> Vec<f64> {
 
 /// `k + 1` parameters from `a` to `b` (unwrapped, any order) at equal steps of
 /// the grading measure `M` (module doc), tabulated with 3-point Gauss-Legendre
-/// on half-span intervals (no evaluation at the ends, where a sharp corner
-/// has zero parametric speed) and inverted by linear interpolation.
+/// on one interval per knot span (no evaluation at the ends, where a sharp
+/// corner has zero parametric speed) and inverted by linear interpolation.
 fn graded(spline: &BSpline, a: f64, b: f64, k: usize, p: &SeedParams) -> Vec<f64> {
     let (lo, hi) = (a.min(b), a.max(b));
-    let steps = ((hi - lo) * 2.0 * spline.spans() as f64).ceil().max(8.0) as usize;
+    let steps = ((hi - lo) * spline.spans() as f64).ceil().max(8.0) as usize;
     let h = (hi - lo) / steps as f64;
     let g = 0.5 * (0.6f64).sqrt() * h;
     let density = |t: f64| {

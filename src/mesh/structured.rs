@@ -185,7 +185,9 @@ fn slide(
         if j > 1 {
             let (a, c) = (params[j - 1], params[j + 1]);
             let (lo, hi) = (a.min(c), a.max(c));
-            let (foot, _) = spline.project_from(inner(j), params[j]);
+            // A few Newton steps per sweep: the foot point moves little
+            // between sweeps and converges with the smoothing.
+            let (foot, _) = spline.project_steps(inner(j), params[j], 4);
             let target = 0.5 * foot + 0.5 * seeded[j];
             let margin = 0.25 * (hi - lo);
             params[j] = target.clamp(lo + margin, hi - margin);
