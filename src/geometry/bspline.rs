@@ -40,8 +40,10 @@
 //! still met exactly (the smoothing moves from the corners to the sides).
 //!
 //! **Glued top.** The top of a block contour is the glued surface, the line
-//! y = 0 by the project's convention (the contour stage closes the contour
-//! along it), with sharp corners where the sides meet it. A periodic cubic
+//! y = 0 by the project's convention (Section 2.5.2: its vertical location is
+//! user-defined, Fig. 11a; the contour stage closes the contour along it),
+//! with sharp corners where the sides meet it; the FE load is p times its
+//! length (Section 3.3.1) and its nodes are fixed there. A periodic cubic
 //! rounds those corners (by ~0.02-0.06 mm on noisy contours), so the fit
 //! constrains them instead (`glued_top`, default on, when the contour has
 //! such a run, see [`find_glued_top`]): the parametrisation starts at the
