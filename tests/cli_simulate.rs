@@ -109,7 +109,8 @@ fn simulate_rejects_bad_input_with_exit_code_2_and_writes_nothing() {
 /// falls back to min x with a note; `--leading max-x` overrides. Expected:
 /// mesh.json names the side, the LEADING node set lies on it, and
 /// `simulate` (through the ramp, with friction) moves the counter surface
-/// from it towards the other side ("+x" / "-x") with F_T > 0 along that motion.
+/// from it towards the other side ("+x" / "-x") with F_T > 0 along that
+/// motion, and says whether the mesh outline agrees (a note for the override).
 #[test]
 fn leading_edge_from_the_contour_sets_the_sliding_direction() {
     let dir = std::env::temp_dir().join(format!("tw-cli-lead-{}", std::process::id()));
@@ -135,15 +136,30 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
     };
     std::fs::write(dir.join("orig.csv"), csv(&|x| x)).unwrap();
     std::fs::write(dir.join("mirror.csv"), csv(&|x| xmax - x)).unwrap();
-    let cases: [(&str, Vec<&str>, &str, &str, &str); 4] = [
-        ("orig", vec!["orig.csv"], "min-x", "+x", "detected"),
-        ("mirror", vec!["mirror.csv"], "max-x", "-x", "detected"),
+    let cases: [(&str, Vec<&str>, &str, &str, &str, &str); 4] = [
+        (
+            "orig",
+            vec!["orig.csv"],
+            "min-x",
+            "+x",
+            "detected",
+            "its outline is more worn there",
+        ),
+        (
+            "mirror",
+            vec!["mirror.csv"],
+            "max-x",
+            "-x",
+            "detected",
+            "its outline is more worn there",
+        ),
         (
             "block",
             vec!["--block", "30x11.245"],
             "min-x",
             "+x",
             "default",
+            "not clearly asymmetric",
         ),
         (
             "override",
@@ -151,9 +167,10 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
             "max-x",
             "-x",
             "given by --leading max-x",
+            "note: its outline looks more worn at min-x",
         ),
     ];
-    for (name, args, side, direction, why) in cases {
+    for (name, args, side, direction, why, sim_why) in cases {
         let mesh_dir = dir.join(format!("mesh-{name}"));
         let o = bin()
             .current_dir(&dir)
@@ -202,11 +219,11 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
             "{name}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
+        let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(
-            String::from_utf8_lossy(&o.stdout)
-                .contains(&format!("the counter surface moves in {direction}")),
-            "{name}: {}",
-            String::from_utf8_lossy(&o.stdout)
+            stdout.contains(&format!("the counter surface moves in {direction}"))
+                && stdout.contains(sim_why),
+            "{name}: {stdout}"
         );
         let r: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(sim_dir.join("result.json")).unwrap())

@@ -184,3 +184,24 @@ fn preconditioned_shape_carries_more_of_the_bottom_in_its_own_direction() {
     assert!((mu_wrong - MU_SP).abs() < 0.01 * MU_SP);
     assert!(c_right > c_wrong + 0.1, "{c_right} vs {c_wrong}");
 }
+
+/// Without the side sets the direction is undefined: the solver refuses the
+/// mesh with an error that names the set, instead of guessing a direction.
+#[test]
+fn mesh_without_side_sets_is_refused_naming_the_set() {
+    let mat = Viscoelastic::paper();
+    let mut m = QuadMesh::rectangle(30.0, 11.245, 6, 2);
+    m.node_sets.remove("leading");
+    let model = Model::block(&m, &mat).unwrap();
+    let e = Solver::new(&model, Params::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("'leading'") && e.contains("trailing"), "{e}");
+    let mut m = QuadMesh::rectangle(30.0, 11.245, 6, 2);
+    let lead = m.node_sets["leading"].clone();
+    m.node_sets.insert("trailing".into(), lead);
+    let model = Model::block(&m, &mat).unwrap();
+    let e = model.sliding_direction().unwrap_err().to_string();
+    assert!(e.contains("not on opposite sides"), "{e}");
+}

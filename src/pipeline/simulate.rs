@@ -10,7 +10,8 @@ use crate::error::{Error, Result};
 use crate::fe::{
     output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
 };
-use crate::geometry::orient::{LeadingOption, Side};
+use crate::geometry::orient::{detect, LeadingOption, OrientParams, Side};
+use crate::geometry::Contour;
 use crate::io::OutDir;
 use crate::material::{Material, MaterialFile};
 use crate::mesh::QuadMesh;
@@ -115,7 +116,34 @@ pub fn leading_side(mesh: &QuadMesh) -> Option<Side> {
     }
 }
 
+/// The mesh's boundary as a closed counter-clockwise polygon of its nodes
+/// (boundary element faces chained end to start), `None` if the boundary is
+/// not one loop.
+pub fn mesh_outline(mesh: &QuadMesh) -> Option<Contour> {
+    let faces = mesh.boundary_faces();
+    let next: std::collections::HashMap<usize, usize> = faces
+        .iter()
+        .map(|&(e, k)| {
+            let el = mesh.elements[e];
+            (el[k], el[(k + 1) % 4])
+        })
+        .collect();
+    let start = *next.keys().min()?;
+    let mut pts = vec![mesh.nodes[start]];
+    let mut n = next[&start];
+    while n != start {
+        if pts.len() > faces.len() {
+            return None;
+        }
+        pts.push(mesh.nodes[n]);
+        n = *next.get(&n)?;
+    }
+    (pts.len() == faces.len()).then(|| Contour::new(pts))
+}
+
 /// Apply `--leading` to the mesh's side sets; returns the side and why.
+/// With `Auto` the sets are kept, and the mesh outline is measured
+/// ([`crate::geometry::orient::detect`]) to say whether it agrees.
 pub fn orient_mesh(mesh: &mut QuadMesh, option: LeadingOption) -> Result<(Side, String)> {
     let current = leading_side(mesh).ok_or_else(|| Error::Argument {
         name: "--mesh".into(),
@@ -124,10 +152,22 @@ pub fn orient_mesh(mesh: &mut QuadMesh, option: LeadingOption) -> Result<(Side, 
     })?;
     let want = match option {
         LeadingOption::Auto => {
+            let d = mesh_outline(mesh).and_then(|c| detect(&c, &OrientParams::default()).ok());
+            let how = match d.map(|d| (d.leading, d)) {
+                Some((Some(s), d)) if s == current => format!(
+                    "; its outline is more worn there: bottom lift {:.3} mm at min x, {:.3} mm at max x",
+                    d.lift_min_x_mm, d.lift_max_x_mm
+                ),
+                Some((Some(s), d)) => format!(
+                    "; note: its outline looks more worn at {s} (bottom lift {:.3} mm at min x, {:.3} mm at max x): give --leading {s} if the counter surface reached that side first",
+                    d.lift_min_x_mm, d.lift_max_x_mm
+                ),
+                _ => "; its outline is not clearly asymmetric".to_string(),
+            };
             return Ok((
                 current,
-                format!("leading edge at {current} (the mesh's node set 'leading')"),
-            ))
+                format!("leading edge at {current} (the mesh's node set 'leading'{how})"),
+            ));
         }
         LeadingOption::MinX => Side::MinX,
         LeadingOption::MaxX => Side::MaxX,
@@ -496,4 +536,28 @@ pub fn compare_with_calculix(
         ccx_wall_s: ccx_wall,
         ccx_increments: totals.len(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The outline of a structured rectangle: every boundary node once,
+    /// counter-clockwise, enclosing l x h; `orient_mesh` keeps or swaps the sets.
+    #[test]
+    fn mesh_outline_and_orient_mesh() {
+        let mut m = QuadMesh::rectangle(30.0, 11.245, 25, 9);
+        let c = mesh_outline(&m).unwrap();
+        assert_eq!(c.points.len(), 2 * (25 + 9));
+        assert!((c.signed_area() - 30.0 * 11.245).abs() < 1e-9);
+        assert_eq!(leading_side(&m), Some(Side::MinX));
+        let (s, why) = orient_mesh(&mut m, LeadingOption::Auto).unwrap();
+        assert_eq!(s, Side::MinX);
+        assert!(why.contains("not clearly asymmetric"), "{why}");
+        let (s, why) = orient_mesh(&mut m, LeadingOption::MaxX).unwrap();
+        assert_eq!((s, leading_side(&m)), (Side::MaxX, Some(Side::MaxX)));
+        assert!(why.contains("swapped"), "{why}");
+        m.node_sets.remove("trailing");
+        assert!(orient_mesh(&mut m, LeadingOption::Auto).is_err());
+    }
 }
