@@ -136,7 +136,9 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
     };
     std::fs::write(dir.join("orig.csv"), csv(&|x| x)).unwrap();
     std::fs::write(dir.join("mirror.csv"), csv(&|x| xmax - x)).unwrap();
-    let cases: [(&str, Vec<&str>, &str, &str, &str, &str); 4] = [
+    // (name, mesh arguments, leading side, direction, mesh says, simulate says)
+    type Case<'a> = (&'a str, Vec<&'a str>, &'a str, &'a str, &'a str, &'a str);
+    let cases: [Case; 4] = [
         (
             "orig",
             vec!["orig.csv"],
