@@ -157,17 +157,33 @@ fn time_ms<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, T) {
 }
 
 /// Median and minimum wall time (ms) of `repeats` runs, and the last result.
-fn time_ms_min<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
+fn time_ms_min<T>(repeats: usize, f: impl FnMut() -> T) -> (f64, f64, T) {
+    let (med, min, _, r) = time_ms_cpu(repeats, f);
+    (med, min, r)
+}
+
+/// Median and minimum wall time, median on-CPU time of the thread (ms; NaN
+/// where `/proc/thread-self/schedstat` is missing) of `repeats` runs, and
+/// the last result. The on-CPU time does not count the waits for the core
+/// on a loaded machine.
+fn time_ms_cpu<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, f64, f64, T) {
     let mut t = Vec::with_capacity(repeats);
+    let mut cpu = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
+        let c0 = crate::pipeline::photos::thread_cpu_s();
         let s = Instant::now();
         let r = f();
         t.push(s.elapsed().as_secs_f64() * 1e3);
+        let c1 = crate::pipeline::photos::thread_cpu_s();
+        cpu.push(match (c0, c1) {
+            (Some(a), Some(b)) => (b - a) * 1e3,
+            _ => f64::NAN,
+        });
         last = Some(r);
     }
     let min = t.iter().copied().fold(f64::INFINITY, f64::min);
-    (median(t), min, last.expect("at least one run"))
+    (median(t), min, median(cpu), last.expect("at least one run"))
 }
 
 /// The contour cases of the benchmark: (name, contour).
@@ -229,6 +245,46 @@ pub fn synth_contours() -> Result<Vec<(String, Contour, f64)>> {
     Ok(v)
 }
 
+/// Worst figures of one density over all benchmark contours.
+struct Worst {
+    meshed: usize,
+    failed: usize,
+    min_sj: f64,
+    max_bnd: f64,
+    max_top_y: f64,
+    area: f64,
+    area_case: String,
+}
+
+impl Worst {
+    fn new() -> Self {
+        Worst {
+            meshed: 0,
+            failed: 0,
+            min_sj: f64::INFINITY,
+            max_bnd: 0.0,
+            max_top_y: 0.0,
+            area: 0.0,
+            area_case: String::new(),
+        }
+    }
+
+    fn add(&mut self, name: &str, m: &crate::mesh::StructuredMesh, b: &crate::mesh::BoundaryFit) {
+        self.meshed += 1;
+        self.min_sj = self.min_sj.min(m.quality.min_scaled_jacobian);
+        self.max_bnd = self.max_bnd.max(b.max_node_dev_mm);
+        if let Some(top) = m.mesh.node_set("top") {
+            for &n in top {
+                self.max_top_y = self.max_top_y.max(m.mesh.nodes[n][1].abs());
+            }
+        }
+        if b.area_rel_error.abs() >= self.area.abs() {
+            self.area = b.area_rel_error;
+            self.area_case = name.to_string();
+        }
+    }
+}
+
 /// Run the benchmark.
 pub fn run(args: &Args) -> Result<()> {
     let r = args.repeats.max(1);
@@ -249,6 +305,9 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let params = MeshParams::default();
     let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
+    let mut worst_cpu_1026 = 0.0_f64;
+    let mut worst = [Worst::new(), Worst::new(), Worst::new()];
+    let densities = [(25, 9), (32, 8), (54, 19)];
     for (name, c) in bench_contours() {
         println!();
         let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
@@ -280,15 +339,16 @@ pub fn run(args: &Args) -> Result<()> {
             "area err",
             "tiling"
         );
-        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
-            let sp = SeedParams { nx, ny };
-            let (t_mesh, t_min, res) = time_ms_min(r, || {
+        for (k, &(nx, ny)) in densities.iter().enumerate() {
+            let sp = SeedParams::counts(nx, ny);
+            let (t_mesh, t_min, t_cpu, res) = time_ms_cpu(r, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
             });
             let m = res?;
             worst_1026 = if nx == 54 {
+                worst_cpu_1026 = worst_cpu_1026.max(t_cpu);
                 worst_1026.max(t_mesh)
             } else {
                 worst_1026
@@ -299,6 +359,7 @@ pub fn run(args: &Args) -> Result<()> {
                 best_1026
             };
             let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+            worst[k].add(&name, &m, &b);
             println!(
                 "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
                 format!("{nx} x {ny}"),
@@ -349,10 +410,10 @@ pub fn run(args: &Args) -> Result<()> {
         let mut row = Vec::new();
         let mut t1026 = 0.0;
         let mut bnd: f64 = 0.0;
-        for (nx, ny) in [(25, 9), (32, 8), (54, 19)] {
-            let sp = SeedParams { nx, ny };
+        for (k, &(nx, ny)) in densities.iter().enumerate() {
+            let sp = SeedParams::counts(nx, ny);
             let reps = if nx == 54 { r } else { 1 };
-            let (t, tmin, res) = time_ms_min(reps, || {
+            let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
                 let seed = seed_edges(&fit.spline, &sp)?;
                 let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
                 Ok::<_, crate::Error>(m)
@@ -360,6 +421,7 @@ pub fn run(args: &Args) -> Result<()> {
             match res {
                 Ok(m) => {
                     let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                    worst[k].add(&name, &m, &b);
                     bnd = bnd.max(b.max_node_dev_mm);
                     row.push(format!(
                         "{:>6.3} {:>+8.4}%",
@@ -367,11 +429,15 @@ pub fn run(args: &Args) -> Result<()> {
                         100.0 * b.area_rel_error
                     ));
                 }
-                Err(e) => row.push(format!("FAILED: {e}")),
+                Err(e) => {
+                    worst[k].failed += 1;
+                    row.push(format!("FAILED: {e}"))
+                }
             }
             if nx == 54 {
                 t1026 = t;
                 worst_1026 = worst_1026.max(t);
+                worst_cpu_1026 = worst_cpu_1026.max(tcpu);
                 best_1026 = best_1026.min(tmin);
             }
         }
@@ -389,8 +455,16 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     println!();
+    println!("all contours (3 analytic + 20 generated), per density:");
+    for (w, (nx, ny)) in worst.iter().zip(densities) {
+        println!(
+            "  {nx} x {ny}: {} valid, {} failed; min SJ {:.3}; boundary nodes <= {:.1e} mm from the spline; top nodes |y| <= {:.1e} mm; worst area error {:+.4}% ({})",
+            w.meshed, w.failed, w.min_sj, w.max_bnd, w.max_top_y, 100.0 * w.area, w.area_case
+        );
+    }
+    println!();
     println!(
-        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour, fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
+        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour (on-CPU median {worst_cpu_1026:.3} ms), fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         std::fs::read_to_string("/proc/loadavg")
             .ok()
@@ -398,7 +472,7 @@ pub fn run(args: &Args) -> Result<()> {
             .unwrap_or_else(|| "?".into())
     );
     println!(
-        "mesh ms = edge seeding + Coons + Winslow smoothing with sliding sides + quality check"
+        "mesh ms = edge seeding (corners, graded sides) + Coons + Winslow smoothing with sliding sides + quality check"
     );
     println!("min SJ = min scaled Jacobian; AR = longest/shortest edge; bnd dev = max distance of a boundary node from the spline");
     println!("area err = (mesh area - spline area) / spline area (straight edges); tiling = mesh area + chord segments - spline area, mm^2");
