@@ -212,12 +212,13 @@ fn extrusions_have_the_papers_counts_and_volumes() {
     let v = h.volume();
     assert!((v - 20.0 * res.mesh.area()).abs() < 1e-9 * v, "{v}");
     assert!((0..h.elements.len()).all(|e| h.element_volume(e) > 0.0));
-    // y renamed to z: the glued top is z = 0, the width runs along y.
+    // y renamed to z: the glued top is z = 0 (exactly: glued-top fit), the
+    // width runs along y.
     assert!(h
         .node_set("top")
         .unwrap()
         .iter()
-        .all(|&n| h.nodes[n][2].abs() < 0.08));
+        .all(|&n| h.nodes[n][2].abs() < 1e-12));
     assert!(h
         .node_set("back")
         .unwrap()

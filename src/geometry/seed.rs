@@ -131,7 +131,10 @@ pub struct EdgeSeed {
     pub leading: Vec<f64>,
 }
 
-/// Find the four corners (see the module doc).
+/// Find the four corners: the top ones (sharp corners of a glued-top fit,
+/// else closest points) and the middle of each rounded bottom edge (the
+/// spline point closest to the bounding-box corner). [`seed_edges`] moves a
+/// small rounded bottom corner towards the contact surface (module doc).
 pub fn find_corners(spline: &BSpline) -> Result<Corners, GeometryError> {
     let b = spline.bbox();
     let bl = spline.closest([b[0], b[1]]).0;
