@@ -705,6 +705,17 @@ fn fit_two_edges(prof: &[f64], lo: usize, hi: usize, e1: f64, e2: f64) -> Option
 /// -> mount) to the profile, which removes that bias. Returns `None` if the
 /// region has no columns.
 pub fn detect_top_surface(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Option<f64> {
+    let (c0, c1) = mask_columns(mask)?;
+    let span = c1 - c0;
+    let (a, b) = (c0 + span / 4, c1 - span / 4);
+    if b <= a {
+        return None;
+    }
+    top_in_columns(gray, mask, seed.1, [a, b], 0.0, 0.0)
+}
+
+/// First and last column of a mask's foreground.
+fn mask_columns(mask: &GrayImage) -> Option<(u32, u32)> {
     let (w, h) = mask.dimensions();
     let m = mask.as_raw();
     let (mut c0, mut c1) = (u32::MAX, 0u32);
@@ -716,23 +727,50 @@ pub fn detect_top_surface(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) ->
             }
         }
     }
-    if c0 > c1 {
-        return None;
-    }
-    let span = c1 - c0;
-    let (a, b) = (c0 + span / 4, c1 - span / 4);
-    if b <= a {
+    (c0 <= c1).then_some((c0, c1))
+}
+
+/// [`detect_top_surface`] over the columns `cols = [a, b]`, on rows sheared
+/// by `shear` about column `cc`: the profile at row `r` is the mean of
+/// `gray(r + shear (c - cc), c)` (linear along the column), so a top line of
+/// that slope becomes level; `seed_row` is in the sheared rows. With
+/// `shear = 0` it is the plain row profile.
+fn top_in_columns(
+    gray: &GrayF32,
+    mask: &GrayImage,
+    seed_row: u32,
+    cols: [u32; 2],
+    shear: f64,
+    cc: f64,
+) -> Option<f64> {
+    let (w, h) = mask.dimensions();
+    let m = mask.as_raw();
+    let [a, b] = cols;
+    if b <= a || b >= w {
         return None;
     }
     let ncols = (b - a + 1) as f64;
     let s = gray.as_raw();
+    let at = |r: u32, c: u32| -> f64 {
+        if shear == 0.0 {
+            return s[(r * w + c) as usize] as f64;
+        }
+        let y = (r as f64 + shear * (c as f64 - cc)).clamp(0.0, (h - 1) as f64);
+        let y0 = y.floor() as u32;
+        let y1 = (y0 + 1).min(h - 1);
+        let f = y - y0 as f64;
+        (1.0 - f) * s[(y0 * w + c) as usize] as f64 + f * s[(y1 * w + c) as usize] as f64
+    };
+    let inside = |r: u32, c: u32| -> bool {
+        let y = (r as f64 + shear * (c as f64 - cc)).round();
+        y >= 0.0 && y < h as f64 && m[(y as u32 * w + c) as usize] > 0
+    };
     let profile: Vec<f64> = (0..h)
-        .map(|r| (a..=b).map(|c| s[(r * w + c) as usize] as f64).sum::<f64>() / ncols)
+        .map(|r| (a..=b).map(|c| at(r, c)).sum::<f64>() / ncols)
         .collect();
-    let cover =
-        |r: u32| -> f64 { (a..=b).filter(|&c| m[(r * w + c) as usize] > 0).count() as f64 / ncols };
+    let cover = |r: u32| -> f64 { (a..=b).filter(|&c| inside(r, c)).count() as f64 / ncols };
     let mut r1 = 0i64;
-    let mut r = seed.1.min(h - 1) as i64;
+    let mut r = seed_row.min(h - 1) as i64;
     while r >= 0 {
         if cover(r as u32) < 0.5 {
             r1 = r;
@@ -793,17 +831,7 @@ pub fn detect_top_surface(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) ->
 /// `(col_c, s)`, `col_c` the middle of the region's columns; `None` if fewer
 /// than 4 bands give a top.
 pub fn detect_top_tilt(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Option<(f64, f64)> {
-    let (w, h) = mask.dimensions();
-    let m = mask.as_raw();
-    let (mut c0, mut c1) = (u32::MAX, 0u32);
-    for r in 0..h {
-        for c in 0..w {
-            if m[(r * w + c) as usize] > 0 {
-                c0 = c0.min(c);
-                c1 = c1.max(c);
-            }
-        }
-    }
+    let (c0, c1) = mask_columns(mask)?;
     if c0 >= c1 {
         return None;
     }
@@ -814,22 +842,16 @@ pub fn detect_top_tilt(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Op
     let bw = (a1 - a0) / bands as f64;
     let mut pts = Vec::new();
     for k in 0..bands {
+        // The central half of each band (as detect_top_surface takes the
+        // central half of the block).
         let (b0, b1) = (
-            (a0 + k as f64 * bw).round() as u32,
-            (a0 + (k + 1) as f64 * bw).round() as u32,
+            (a0 + (k as f64 + 0.25) * bw).round() as u32,
+            (a0 + (k as f64 + 0.75) * bw).round() as u32,
         );
-        if b1 <= b0 + 4 {
+        if b1 <= b0 + 2 {
             continue;
         }
-        let band = GrayImage::from_fn(w, h, |c, r| {
-            if c >= b0 && c <= b1 {
-                *mask.get_pixel(c, r)
-            } else {
-                image::Luma([0])
-            }
-        });
-        let sd = (seed.0.clamp(b0, b1), seed.1);
-        if let Some(t) = detect_top_surface(gray, &band, sd) {
+        if let Some(t) = top_in_columns(gray, mask, seed.1, [b0, b1], 0.0, 0.0) {
             pts.push([0.5 * (b0 + b1) as f64 - cc, t]);
         }
     }
@@ -862,33 +884,6 @@ pub fn detect_top_tilt(gray: &GrayF32, mask: &GrayImage, seed: (u32, u32)) -> Op
         return Some((cc, sl2));
     }
     Some((cc, sl))
-}
-
-/// `img` sheared along the columns: `out(c, r) = img(c, r + s (c - cc))`
-/// (linear interpolation along the column, rows clamped).
-fn shear_rows(img: &GrayF32, s: f64, cc: f64) -> GrayF32 {
-    let (w, h) = img.dimensions();
-    let v = img.as_raw();
-    GrayF32::from_fn(w, h, |c, r| {
-        let y = (r as f64 + s * (c as f64 - cc)).clamp(0.0, (h - 1) as f64);
-        let y0 = y.floor() as u32;
-        let y1 = (y0 + 1).min(h - 1);
-        let f = (y - y0 as f64) as f32;
-        image::Luma([(1.0 - f) * v[(y0 * w + c) as usize] + f * v[(y1 * w + c) as usize]])
-    })
-}
-
-/// A mask sheared like [`shear_rows`] (nearest row).
-fn shear_mask(mask: &GrayImage, s: f64, cc: f64) -> GrayImage {
-    let (w, h) = mask.dimensions();
-    GrayImage::from_fn(w, h, |c, r| {
-        let y = (r as f64 + s * (c as f64 - cc)).round();
-        if y < 0.0 || y >= h as f64 {
-            image::Luma([0])
-        } else {
-            *mask.get_pixel(c, y as u32)
-        }
-    })
 }
 
 /// Remove particles stuck to the bottom (step 5): flat 1-D opening of the
@@ -1916,11 +1911,11 @@ pub(crate) fn contour_robust(
             }
             let half = 0.5 * c_hi.saturating_sub(c_lo) as f64;
             if (sl * half).abs() >= 0.25 {
-                let g2 = shear_rows(&gray, sl, cc);
-                let m2 = shear_mask(&region_img, sl, cc);
                 let sr = (seed_local.1 as f64 - sl * (seed_local.0 as f64 - cc))
                     .clamp(0.0, (rhu - 1) as f64) as u32;
-                let t = detect_top_surface(&g2, &m2, (seed_local.0, sr)).ok_or_else(no_top)?;
+                let q = (c_hi - c_lo) as u32 / 4;
+                let cols = [c_lo as u32 + q, c_hi as u32 - q];
+                let t = top_in_columns(&gray, &region_img, sr, cols, sl, cc).ok_or_else(no_top)?;
                 (t, sl, cc)
             } else {
                 (
@@ -2467,12 +2462,8 @@ mod tests {
         let (cc, sl) = detect_top_tilt(&sm, &mask, (100, 60)).unwrap();
         assert!((sl - 0.03).abs() < 2e-3, "slope {sl}");
         assert!((cc - 99.5).abs() < 1.0, "{cc}");
-        let t = detect_top_surface(
-            &shear_rows(&sm, sl, cc),
-            &shear_mask(&mask, sl, cc),
-            (100, 60),
-        )
-        .unwrap();
+        let sr = (60.0 - sl * (100.0 - cc)) as u32;
+        let t = top_in_columns(&sm, &mask, sr, [60, 140], sl, cc).unwrap();
         assert!((t - line(cc)).abs() < 0.1, "top {t} vs {}", line(cc));
         // The closing follows the line: a square clipped by it.
         let sq = vec![[50.0, 10.0], [50.0, 70.0], [150.0, 70.0], [150.0, 10.0]];
