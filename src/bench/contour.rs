@@ -5,7 +5,8 @@
 //!
 //! Frames. Before photo: the pipeline's own frame, exactly as `treadwear
 //! contour` produces it (Section 2.5.2: px/mm from the two horizontally
-//! extreme contour points and the known length, x from the leftmost point,
+//! extreme points of the side walls, read off lines fitted to the walls
+//! (`photo::scale_to_mm`), and the known length, x from the leftmost point,
 //! y = 0 at the top surface row, detected by the robust chain, given from the
 //! truth to the paper chain as the paper's user does); the truth contour is in
 //! the same frame (x from its leftmost point, y from the top surface). After
@@ -264,7 +265,7 @@ fn fmt_stages(s: &[(String, f64)]) -> String {
 /// Run the benchmark.
 pub fn run(args: &Args) -> Result<()> {
     println!("# treadwear bench contour: bottom-contour error vs the generator's truth");
-    println!("# before: pipeline frame (scale from the extreme points, top detected by robust / given to paper);");
+    println!("# before: pipeline frame (scale from the walls' extreme points, top detected by robust / given to paper);");
     println!("# after: true camera transform to the block frame. bottom = points below mid-height facing down > 45 deg.");
     println!(
         "{:<18} {:<6} {:<6} {:>5} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8} {:>8}",
