@@ -25,7 +25,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
-use crate::photo::{contour_from_photo, scale_to_mm, ContourParams, Method};
+use crate::photo::{contour_from_photo, level_contour, scale_to_mm, ContourParams, Method};
 use crate::synth::transform::{apply, mat_inv};
 use crate::synth::{cases, render_pair, CaseSet, Truth};
 use std::path::PathBuf;
@@ -161,6 +161,9 @@ pub struct PhotoResult {
     pub stage_wall_s: Vec<(String, f64)>,
     /// Total wall time, s.
     pub total_s: f64,
+    /// CPU time of the calling thread for the whole chain, s (the one-thread
+    /// cost; wall time includes waiting for the CPU on a shared machine).
+    pub cpu_s: Option<f64>,
 }
 
 /// Measure one photo (`which` = 0 before, 1 after) with one method.
@@ -178,9 +181,13 @@ pub fn measure_photo(
         },
         ..ContourParams::default()
     };
+    let c0 = crate::pipeline::photos::thread_cpu_s();
     let t0 = Instant::now();
     let out = contour_from_photo(img, &params);
     let total_s = t0.elapsed().as_secs_f64();
+    let cpu_s = c0
+        .zip(crate::pipeline::photos::thread_cpu_s())
+        .map(|(a, b)| b - a);
     let out = match out {
         Ok(o) => o,
         Err(e) => {
@@ -189,6 +196,7 @@ pub fn measure_photo(
                 top_err_px: f64::NAN,
                 stage_wall_s: vec![],
                 total_s,
+                cpu_s,
             }
         }
     };
@@ -200,7 +208,8 @@ pub fn measure_photo(
     let truth_c = Contour::new(from_leftmost(truth_pts));
     let measured = if which == 0 {
         let len = truth.length_mm;
-        match scale_to_mm(&out.pixel, len, Some(out.top_y_px)) {
+        let levelled = level_contour(&out.pixel, out.top_y_px, out.top_col_px, out.top_slope);
+        match scale_to_mm(&levelled, len, Some(out.top_y_px)) {
             Ok(s) => Ok(s.contour),
             Err(e) => Err(e.to_string()),
         }
@@ -218,6 +227,7 @@ pub fn measure_photo(
         top_err_px: out.top_y_px - truth.top_y_px[which],
         stage_wall_s: out.stage_wall_s,
         total_s,
+        cpu_s,
     }
 }
 
@@ -337,7 +347,7 @@ pub fn run(args: &Args) -> Result<()> {
                 }
                 let mp = (img.width() as f64 * img.height() as f64) / 1e6;
                 if method == Method::Robust && mp > 7.5 {
-                    robust_8mp.push((name.to_string(), photo, mp, r.total_s));
+                    robust_8mp.push((name.to_string(), photo, mp, r.total_s, r.cpu_s));
                 }
                 stage_lines.push(format!(
                     "{:<18} {:<6} {:<6} {}",
@@ -391,8 +401,9 @@ pub fn run(args: &Args) -> Result<()> {
         median,
         worst
     );
-    for (name, photo, mp, s) in &robust_8mp {
-        println!("robust: {name} {photo} ({mp:.1} MP): whole chain {s:.3} s (acceptance <= 0.5 s per 8 MP)");
+    for (name, photo, mp, s, cpu) in &robust_8mp {
+        let cpu = cpu.map_or("-".to_string(), |c| format!("{c:.3}"));
+        println!("robust: {name} {photo} ({mp:.1} MP): whole chain {s:.3} s wall, {cpu} s CPU (acceptance <= 0.5 s per 8 MP)");
     }
     if let Some(m) = crate::bench::peak_memory_mib() {
         println!("peak memory: {m:.0} MiB");

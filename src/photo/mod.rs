@@ -44,7 +44,7 @@ pub use robust::{
     detect_block, detect_top_surface, detect_top_tilt, fill_holes, local_threshold, refine_edges,
     remove_bottom_particles, BlockDetection, RobustParams,
 };
-pub use scale::{fit_walls, pixel_to_mm, scale_to_mm, Scaled, WallLine};
+pub use scale::{fit_walls, level_contour, pixel_to_mm, scale_to_mm, Scaled, WallLine};
 pub use sobel::sobel;
 
 use image::{ImageBuffer, Luma, RgbImage};

@@ -309,6 +309,31 @@ pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
     Some([out[0], out[1]])
 }
 
+/// Level a pixel contour whose top surface is the tilted line
+/// `row = top_y + slope (col - top_col)`: rotate it about `(top_col, top_y)`
+/// by `-atan(slope)` so that the top surface becomes the row `top_y`.
+/// Section 2.5.2 assumes a camera level with the rig (the top surface is a
+/// row); for a photo that is not, the block frame's x axis is the top
+/// surface, so the contour is levelled before [`scale_to_mm`]. `slope = 0`
+/// returns the contour unchanged.
+pub fn level_contour(pixel: &PixelContour, top_y: f64, top_col: f64, slope: f64) -> PixelContour {
+    if slope == 0.0 {
+        return pixel.clone();
+    }
+    let n = (1.0 + slope * slope).sqrt();
+    let (c, s) = (1.0 / n, -slope / n);
+    PixelContour {
+        points: pixel
+            .points
+            .iter()
+            .map(|p| {
+                let (dc, dr) = (p[0] - top_col, p[1] - top_y);
+                [top_col + dc * c - dr * s, top_y + dc * s + dr * c]
+            })
+            .collect(),
+    }
+}
+
 /// Apply a known scale and origin (Section 2.5.2):
 /// `x = (col - x0_px) / px_per_mm`, `y = (top_y_px - row) / px_per_mm`.
 /// The orientation is kept counter-clockwise (the row axis flips, so a
@@ -476,6 +501,33 @@ mod tests {
         let sd = scale_to_mm(&disc, 18.0, None).unwrap();
         assert!(sd.walls.is_none());
         assert!((sd.px_per_mm - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_tilted_top_is_levelled_about_its_pivot() {
+        // The rectangle rotated by atan(0.02) about (400, 50): levelling with
+        // that slope gives the rectangle back.
+        let (sl, pc, pr) = (0.02f64, 400.0, 50.0);
+        let a = sl.atan();
+        let rot = PixelContour {
+            points: rect_px()
+                .points
+                .iter()
+                .map(|p| {
+                    let (dc, dr) = (p[0] - pc, p[1] - pr);
+                    [
+                        pc + dc * a.cos() - dr * a.sin(),
+                        pr + dc * a.sin() + dr * a.cos(),
+                    ]
+                })
+                .collect(),
+        };
+        // The top edge now rises along row = 50 + 0.02 (col - 400).
+        let l = level_contour(&rot, pr, pc, sl);
+        for (q, p) in l.points.iter().zip(&rect_px().points) {
+            assert!((q[0] - p[0]).abs() < 1e-9 && (q[1] - p[1]).abs() < 1e-9);
+        }
+        assert_eq!(level_contour(&rot, pr, pc, 0.0), rot);
     }
 
     #[test]

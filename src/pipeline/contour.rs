@@ -2,7 +2,9 @@
 
 use crate::error::{Error, Result};
 use crate::io::OutDir;
-use crate::photo::{contour_from_photo, scale_to_mm, ContourOutput, ContourParams, Scaled};
+use crate::photo::{
+    contour_from_photo, level_contour, scale_to_mm, ContourOutput, ContourParams, Scaled,
+};
 use std::path::{Path, PathBuf};
 
 /// What `treadwear contour` computes for one photo.
@@ -32,7 +34,13 @@ pub fn contour_of_photo_file(
         Error::Stage { reason, .. } => Error::stage(ctx.clone(), reason),
         other => other,
     })?;
-    let scaled = scale_to_mm(&output.pixel, length_mm, Some(output.top_y_px))
+    let levelled = level_contour(
+        &output.pixel,
+        output.top_y_px,
+        output.top_col_px,
+        output.top_slope,
+    );
+    let scaled = scale_to_mm(&levelled, length_mm, Some(output.top_y_px))
         .map_err(|e| Error::stage(ctx.clone(), e))?;
     Ok(ContourRun {
         output,
@@ -66,7 +74,9 @@ pub fn contour_csv(run: &ContourRun) -> String {
 }
 
 /// `contour.json`: `px_per_mm`, `top_y_px`, `method`, `stage_wall_s`
-/// (stage -> seconds) and a few more facts of the run.
+/// (stage -> seconds) and a few more facts of the run (the top line's
+/// `top_slope` in rows per column at `top_col_px`, about which a tilted
+/// contour was levelled; `scale_from`: wall lines or extreme points).
 pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_json::Value {
     let mut walls = serde_json::Map::new();
     for (k, v) in &run.output.stage_wall_s {
@@ -80,6 +90,9 @@ pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_jso
         "px_per_mm": run.scaled.px_per_mm,
         "top_y_px": run.scaled.top_y_px,
         "x0_px": run.scaled.x0_px,
+        "top_slope": run.output.top_slope,
+        "top_col_px": run.output.top_col_px,
+        "scale_from": if run.scaled.walls.is_some() { "wall lines" } else { "extreme points" },
         "seed_px": run.output.seed_px,
         "block_mask_bbox": run.output.block_mask_bbox,
         "n_points": run.scaled.contour.points.len(),

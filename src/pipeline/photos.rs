@@ -12,7 +12,9 @@ use crate::geometry::Contour;
 use crate::io::{png_bytes, read_photo};
 use crate::io::{read_csv, read_toml, OutDir};
 use crate::photo::align::{self, AlignParams, Alignment, Exclusion};
-use crate::photo::{contour_from_photo, pixel_to_mm, scale_to_mm, ContourParams, PixelContour};
+use crate::photo::{
+    contour_from_photo, level_contour, pixel_to_mm, scale_to_mm, ContourParams, PixelContour,
+};
 use image::{GrayImage, Rgb, RgbImage};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -123,10 +125,13 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     let t1 = Instant::now();
     let a2b = al.after_to_before();
     let after_in_before = PixelContour::new(align::transform_points(&a2b, &ca.pixel.points));
-    let scaled = scale_to_mm(&cb.pixel, p.length_mm, Some(cb.top_y_px))?;
+    // A before photo that is not level: both contours are levelled about the
+    // before photo's top line (no change for a level camera).
+    let level = |c: &PixelContour| level_contour(c, cb.top_y_px, cb.top_col_px, cb.top_slope);
+    let scaled = scale_to_mm(&level(&cb.pixel), p.length_mm, Some(cb.top_y_px))?;
     let before_mm = scaled.contour.clone();
     let after_mm = pixel_to_mm(
-        &after_in_before,
+        &level(&after_in_before),
         scaled.px_per_mm,
         scaled.x0_px,
         scaled.top_y_px,
