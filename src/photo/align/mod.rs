@@ -16,14 +16,24 @@
 //!    full-resolution images and a robust refit ([`refine`]): keypoints on
 //!    pyramid levels alone are good to a fraction of a working pixel, the
 //!    wear measurement needs a small fraction of a full-resolution pixel;
-//! 6. the after photo is warped into the before frame ([`warp`]).
+//! 6. with `--lens radial` (the default), one radial lens distortion k1
+//!    shared by both photos is estimated jointly with the similarity on the
+//!    refined correspondences ([`lens`]); it is kept only when it is
+//!    determined (|k1| >= 2 standard errors), else the similarity alone is
+//!    the result (k1 = 0);
+//! 7. the after photo is warped into the before frame ([`warp`]).
 //!
 //! [`Backend::OpenCv`] (cargo feature `opencv`) runs OpenCV's ORB,
 //! brute-force matcher with cross-check and `estimateAffinePartial2D` with
 //! RANSAC on the full-resolution photos, as a reference.
 //!
-//! The result maps before-photo pixels `(column, row)` to after-photo pixels.
+//! The result maps before-photo pixels `(column, row)` to after-photo
+//! pixels by the composite map `D(S(U(p)))` ([`Alignment::pair_map`]):
+//! `U` undistorts with the estimated lens, `S` = [`Alignment::before_to_after`]
+//! is the similarity between undistorted pixels, `D` distorts again. Without
+//! a lens (k1 = 0) `U` and `D` are the identity and `S` is the pixel map.
 
+pub mod lens;
 pub mod orb;
 pub mod ransac;
 pub mod refine;
@@ -33,6 +43,7 @@ pub mod warp;
 #[cfg(feature = "opencv")]
 pub mod opencv;
 
+pub use lens::{LensMode, LensParams, PairMap, RadialLens};
 pub use orb::{Descriptor, Keypoint, MatchParams, OrbParams};
 pub use ransac::{Model, RansacParams};
 pub use refine::RefineParams;
@@ -87,6 +98,8 @@ pub struct AlignParams {
     pub ransac: RansacParams,
     /// Sub-pixel refinement (native backend).
     pub refine: RefineParams,
+    /// Joint radial lens + similarity fit (native backend, similarity model).
+    pub lens: LensParams,
     /// Fewer RANSAC inliers than this is an error (different scenes, too few
     /// matches).
     pub min_inliers: usize,
@@ -104,6 +117,7 @@ impl Default for AlignParams {
             matching: MatchParams::default(),
             ransac: RansacParams::default(),
             refine: RefineParams::default(),
+            lens: LensParams::default(),
             min_inliers: 15,
             exclude_grow: 0.08,
         }
@@ -155,11 +169,48 @@ pub struct MatchDebug {
     pub inlier: Vec<bool>,
 }
 
+/// The lens of an alignment: what was estimated and what the pair map uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LensEstimate {
+    /// What was asked for.
+    pub mode: LensMode,
+    /// The lens of the pair map: centre and radius of the centred principal
+    /// point; `k1` is the estimate when it is used, else 0.
+    pub lens: RadialLens,
+    /// The joint fit's k1 (NaN when no joint fit ran).
+    pub k1_estimate: f64,
+    /// Its standard error (NaN when no joint fit ran).
+    pub k1_se: f64,
+    /// Whether the pair map uses the estimate.
+    pub used: bool,
+    /// What was decided and why, for the outputs.
+    pub note: Option<String>,
+}
+
+impl LensEstimate {
+    /// No lens (k1 = 0) for a `w` x `h` photo, with a reason.
+    pub fn pinhole(mode: LensMode, w: u32, h: u32, note: Option<String>) -> Self {
+        LensEstimate {
+            mode,
+            lens: RadialLens::centred(0.0, w, h),
+            k1_estimate: f64::NAN,
+            k1_se: f64::NAN,
+            used: false,
+            note,
+        }
+    }
+}
+
 /// An aligned photo pair.
 #[derive(Debug, Clone)]
 pub struct Alignment {
-    /// Before-photo pixel `(column, row)` -> after-photo pixel.
+    /// The similarity between *undistorted* pixels: undistorted before-photo
+    /// pixel `(column, row)` -> undistorted after-photo pixel. With k1 = 0
+    /// (no lens estimated or not determined) it is the pixel map itself; the
+    /// full pixel map is [`Alignment::pair_map`].
     pub before_to_after: Affine2,
+    /// Radial lens distortion shared by both photos.
+    pub lens: LensEstimate,
     /// Backend that produced it.
     pub backend: Backend,
     /// Keypoints found `[before, after]`.
@@ -179,7 +230,32 @@ pub struct Alignment {
 }
 
 impl Alignment {
-    /// After-photo pixel -> before-photo pixel.
+    /// The composite pixel map `D(S(U(.)))` of the pair.
+    pub fn pair_map(&self) -> PairMap {
+        PairMap {
+            similarity: self.before_to_after,
+            lens: self.lens.lens,
+        }
+    }
+
+    /// Before-photo pixel -> after-photo pixel through the lens.
+    pub fn map_before_to_after(&self, p: [f64; 2]) -> [f64; 2] {
+        self.pair_map().before_to_after(p)
+    }
+
+    /// After-photo pixel -> before-photo pixel through the lens.
+    pub fn map_after_to_before(&self, q: [f64; 2]) -> [f64; 2] {
+        self.pair_map().after_to_before(q)
+    }
+
+    /// Photo pixel -> undistorted (pinhole) pixel with the estimated lens
+    /// (identity when k1 = 0).
+    pub fn undistort(&self, p: [f64; 2]) -> [f64; 2] {
+        self.lens.lens.undistort(p)
+    }
+
+    /// The inverse of [`Alignment::before_to_after`]: undistorted after
+    /// pixel -> undistorted before pixel.
     pub fn after_to_before(&self) -> Affine2 {
         self.before_to_after
             .inverse()
@@ -377,6 +453,8 @@ fn align_native(
     let mut transform = fit.transform;
     let mut residual = fit.rms;
     let mut refined = 0;
+    let (w, h) = before.dimensions();
+    let mut candidates = Vec::new();
     if params.refine.enabled {
         let coarse = (fb == fa).then_some(refine::Coarse {
             factor: fb,
@@ -397,12 +475,39 @@ fn align_native(
                 transform = r.transform;
                 residual = r.rms;
                 refined = r.used;
+                candidates = r.candidates;
             }
         }
         lap("refine");
     }
+    let mut lens = LensEstimate::pinhole(params.lens.mode, w, h, None);
+    if params.lens.mode == LensMode::Radial {
+        let skip = if params.ransac.model != Model::Similarity {
+            Some("no lens estimated: the lens model goes with the similarity model only".into())
+        } else if before.dimensions() != after.dimensions() {
+            Some("no lens estimated: the photos differ in size, so they do not share one lens centre".into())
+        } else if candidates.is_empty() {
+            Some("no lens estimated: no sub-pixel refined correspondences".into())
+        } else {
+            None
+        };
+        match skip {
+            Some(n) => lens.note = Some(n),
+            None => {
+                let (est, fallback) = estimate_lens(&candidates, &transform, w, h, params);
+                if let Some(f) = fallback {
+                    transform = f.map.similarity;
+                    residual = f.rms;
+                    refined = f.used;
+                }
+                lens = est;
+            }
+        }
+        lap("lens");
+    }
     Ok(Alignment {
         before_to_after: transform,
+        lens,
         backend: Backend::Native,
         keypoints: [kb.len(), ka.len()],
         matches: matches.len(),
@@ -412,6 +517,77 @@ fn align_native(
         debug,
         stage_wall_s: stages,
     })
+}
+
+/// The joint lens + similarity fit on the refined correspondences and the
+/// decision whether to use it: `(estimate, Some(fit))` when k1 is used.
+fn estimate_lens(
+    candidates: &[([f64; 2], [f64; 2])],
+    similarity: &Affine2,
+    w: u32,
+    h: u32,
+    params: &AlignParams,
+) -> (LensEstimate, Option<lens::LensFit>) {
+    let geom = RadialLens::centred(0.0, w, h);
+    let lp = &params.lens;
+    let mut est = LensEstimate::pinhole(lp.mode, w, h, None);
+    let Some(f) = lens::fit_radial(candidates, similarity, geom.centre_px, geom.radius_px, lp)
+    else {
+        est.note = Some(format!(
+            "lens fit failed on {} correspondences: k1 = 0 (similarity only)",
+            candidates.len()
+        ));
+        return (est, None);
+    };
+    let (k1, se) = (f.map.lens.k1, f.k1_se);
+    est.k1_estimate = k1;
+    est.k1_se = se;
+    let pts: Vec<[f64; 2]> = f.pairs.iter().map(|p| p.0).collect();
+    if !(k1.abs() <= lp.max_abs_k1 && se.is_finite()) {
+        est.note = Some(format!(
+            "lens fit gave k1 = {k1:.3e} +- {se:.1e}, outside |k1| <= {}: k1 = 0 (similarity only)",
+            lp.max_abs_k1
+        ));
+        return (est, None);
+    }
+    if check_transform(&f.map.similarity, &pts, (w, h), params).is_err() {
+        est.note = Some("lens fit gave a degenerate similarity: k1 = 0 (similarity only)".into());
+        return (est, None);
+    }
+    if k1.abs() < lp.min_sigmas * se {
+        est.note = Some(format!(
+            "k1 = {k1:.2e} +- {se:.1e} is within {} standard errors of 0 (no distortion, or too little camera motion to tell): k1 = 0 (similarity only)",
+            lp.min_sigmas
+        ));
+        return (est, None);
+    }
+    est.used = true;
+    est.lens = f.map.lens;
+    est.note = Some(format!(
+        "radial lens distortion k1 = {k1:.3e} +- {se:.1e} (centred principal point, R = half diagonal) estimated with the similarity on {} correspondences",
+        f.used
+    ));
+    (est, Some(f))
+}
+
+/// RMS distance (px) between two before -> after pixel maps over a set of
+/// before-photo points (e.g. the block region).
+pub fn rms_map_difference(
+    a: &dyn Fn([f64; 2]) -> [f64; 2],
+    b: &dyn Fn([f64; 2]) -> [f64; 2],
+    pts: &[[f64; 2]],
+) -> f64 {
+    if pts.is_empty() {
+        return f64::NAN;
+    }
+    let ss: f64 = pts
+        .iter()
+        .map(|p| {
+            let (u, v) = (a(*p), b(*p));
+            (u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2)
+        })
+        .sum();
+    (ss / pts.len() as f64).sqrt()
 }
 
 /// RMS distance (px) between two before -> after transforms over a set of

@@ -7,7 +7,8 @@
 //! `treadwear bench photos`; it has no separate sub-pixel refinement stage.
 
 use super::{
-    check_transform, Affine2, AlignError, AlignParams, Alignment, Backend, Exclusion, MatchDebug,
+    check_transform, Affine2, AlignError, AlignParams, Alignment, Backend, Exclusion, LensEstimate,
+    LensMode, MatchDebug,
 };
 use image::GrayImage;
 use opencv::core::{self, Mat, Point2f, Vector};
@@ -159,6 +160,13 @@ pub fn align_opencv(
         .sum();
     Ok(Alignment {
         before_to_after: transform,
+        lens: LensEstimate::pinhole(
+            params.lens.mode,
+            before.width(),
+            before.height(),
+            (params.lens.mode == LensMode::Radial)
+                .then(|| "the opencv backend has no lens model: k1 = 0 (similarity only)".into()),
+        ),
         backend: Backend::OpenCv,
         keypoints: [kb.len(), ka.len()],
         matches: matches.len(),

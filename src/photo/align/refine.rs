@@ -73,6 +73,10 @@ pub struct Refined {
     pub rms: f64,
     /// The kept correspondences (before, after), full resolution.
     pub pairs: Vec<([f64; 2], [f64; 2])>,
+    /// Every converged patch of the last level, before the outlier
+    /// rejection of the transform fit (for a fit with another model, e.g.
+    /// [`super::lens::fit_radial`], whose residuals differ).
+    pub candidates: Vec<([f64; 2], [f64; 2])>,
 }
 
 /// Solve the 4x4 symmetric system `N x = b` by Gaussian elimination with
@@ -310,6 +314,7 @@ pub fn refine(
             used: keep.len(),
             rms,
             pairs: keep.iter().map(|&i| pairs[i]).collect(),
+            candidates: pairs,
         });
     }
     last

@@ -2,6 +2,7 @@
 //! "the second image (after the wear test) is warped according to a given
 //! coordinate transformation"), image samplers, and transforms of point lists.
 
+use super::lens::PairMap;
 use super::transform::Affine2;
 use image::{GrayImage, RgbImage};
 
@@ -108,6 +109,44 @@ pub fn warp_rgb(after: &RgbImage, before_to_after: &Affine2, width: u32, height:
     RgbImage::from_raw(width, height, out).expect("buffer size")
 }
 
+/// Warp `after` into the before frame through the composite pair map
+/// (lens distortion included): output pixel `p` takes the bilinear sample of
+/// `after` at `map.before_to_after(p)`; outside the after photo is black.
+/// With k1 = 0 it is [`warp_rgb`] of the similarity.
+pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -> RgbImage {
+    if map.lens.k1 == 0.0 {
+        return warp_rgb(after, &map.similarity, width, height);
+    }
+    let (aw, ah) = after.dimensions();
+    let src = after.as_raw();
+    let mut out = vec![0u8; (width * height * 3) as usize];
+    let (maxx, maxy) = ((aw - 1) as f64, (ah - 1) as f64);
+    let k = (aw * 3) as usize;
+    for j in 0..height as usize {
+        let row = &mut out[j * width as usize * 3..(j + 1) * width as usize * 3];
+        for (i, o) in row.chunks_exact_mut(3).enumerate() {
+            let [x, y] = map.before_to_after([i as f64, j as f64]);
+            if x >= 0.0 && y >= 0.0 && x <= maxx && y <= maxy {
+                let x0 = (x as u32).min(aw.saturating_sub(2));
+                let y0 = (y as u32).min(ah.saturating_sub(2));
+                let fx = (x - x0 as f64) as f32;
+                let fy = (y - y0 as f64) as f32;
+                let s = ((y0 * aw + x0) * 3) as usize;
+                for c in 0..3 {
+                    let a = src[s + c] as f32;
+                    let b = src[s + 3 + c] as f32;
+                    let cc = src[s + k + c] as f32;
+                    let d = src[s + k + 3 + c] as f32;
+                    let top = a + fx * (b - a);
+                    let bot = cc + fx * (d - cc);
+                    o[c] = (top + fy * (bot - top) + 0.5) as u8;
+                }
+            }
+        }
+    }
+    RgbImage::from_raw(width, height, out).expect("buffer size")
+}
+
 /// Apply a transform to a list of points.
 pub fn transform_points(t: &Affine2, pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
     pts.iter().map(|p| t.apply(*p)).collect()
@@ -176,6 +215,31 @@ mod tests {
         let w = warp_rgb(&after, &t, 30, 20);
         assert_eq!(w.get_pixel(4, 5), after.get_pixel(7, 7));
         assert_eq!(w.get_pixel(29, 19), &image::Rgb([0, 0, 0]));
+    }
+
+    #[test]
+    fn pair_warp_follows_the_composite_map() {
+        use super::super::lens::RadialLens;
+        let after = RgbImage::from_fn(60, 40, |x, y| image::Rgb([x as u8 * 4, y as u8 * 6, 9]));
+        let map = PairMap {
+            similarity: Affine2::similarity(1.0, 0.0, 2.0, 1.0),
+            lens: RadialLens::centred(-0.05, 60, 40),
+        };
+        let w = warp_rgb_pair(&after, &map, 60, 40);
+        for (i, j) in [(10u32, 7u32), (30, 20), (50, 30)] {
+            let q = map.before_to_after([i as f64, j as f64]);
+            // the after photo is linear in x and y: bilinear sampling is exact
+            let want = [4.0 * q[0], 6.0 * q[1]];
+            let got = w.get_pixel(i, j);
+            assert!(
+                (got[0] as f64 - want[0]).abs() <= 0.5 + 1e-9,
+                "{got:?} {want:?}"
+            );
+            assert!(
+                (got[1] as f64 - want[1]).abs() <= 0.5 + 1e-9,
+                "{got:?} {want:?}"
+            );
+        }
     }
 
     #[test]
