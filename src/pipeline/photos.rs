@@ -104,6 +104,34 @@ pub fn align_pair(
     Ok((al, [gb, ga], wall, cpu))
 }
 
+/// The before contour and the after contour mapped into the before frame,
+/// both in undistorted before-photo px (`U(b)` and `S^{-1}(U(a))`), and the
+/// top row undistorted at the before contour's middle column (with a lens the
+/// level top line of the photo is slightly bent; its row at the block's
+/// middle is the one the scaling uses).
+fn undistorted_contours(
+    al: &Alignment,
+    before: &PixelContour,
+    after: &PixelContour,
+    top_y_px: f64,
+) -> (PixelContour, PixelContour, f64) {
+    let a2b = al.after_to_before();
+    let (lo, hi) = before
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p[0]), h.max(p[0]))
+        });
+    let top = al.undistort([0.5 * (lo + hi), top_y_px])[1];
+    let b = before.points.iter().map(|&p| al.undistort(p)).collect();
+    let a = after
+        .points
+        .iter()
+        .map(|&q| a2b.apply(al.undistort(q)))
+        .collect();
+    (PixelContour::new(b), PixelContour::new(a), top)
+}
+
 /// The photo-pair chain (Section 2.5.1 and 3.3.2): contour of each photo,
 /// alignment on the scene around the block, the after contour mapped into
 /// the before photo, both scaled with the before photo's scale and origin,
@@ -121,16 +149,13 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     };
     let (al, gray, align_s, align_cpu_s) = align_pair(before, after, &ex, &p.align)?;
     let t1 = Instant::now();
-    let a2b = al.after_to_before();
-    let after_in_before = PixelContour::new(align::transform_points(&a2b, &ca.pixel.points));
-    let scaled = scale_to_mm(&cb.pixel, p.length_mm, Some(cb.top_y_px))?;
+    let after_in_before = PixelContour::new(al.pair_map().after_to_before_all(&ca.pixel.points));
+    // The lens bends px -> mm too: both contours are scaled in undistorted
+    // (pinhole) px of the before photo (identity when k1 = 0).
+    let (before_u, after_u, top_u) = undistorted_contours(&al, &cb.pixel, &ca.pixel, cb.top_y_px);
+    let scaled = scale_to_mm(&before_u, p.length_mm, Some(top_u))?;
     let before_mm = scaled.contour.clone();
-    let after_mm = pixel_to_mm(
-        &after_in_before,
-        scaled.px_per_mm,
-        scaled.x0_px,
-        scaled.top_y_px,
-    );
+    let after_mm = pixel_to_mm(&after_u, scaled.px_per_mm, scaled.x0_px, scaled.top_y_px);
     let wear = photo_wear(&before_mm, &after_mm, &p.wear)?;
     Ok(PairResult {
         alignment: al,
@@ -340,9 +365,26 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
 /// JSON of an alignment (`photos.json` key `alignment`, `alignment.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct AlignmentJson {
-    /// 3x3 row-major matrix mapping before-photo pixel (column, row) to
-    /// after-photo pixel.
+    /// 3x3 row-major similarity mapping *undistorted* before-photo pixel
+    /// (column, row) to undistorted after-photo pixel. The photo pixel map is
+    /// `x_after = D(S(U(x_before)))` with `D(p) = c + (p - c)(1 + k1 |p - c|^2 / R^2)`,
+    /// `U = D^-1`, `k1 = distortion_k1`, `c = distortion_centre_px`,
+    /// `R = distortion_radius_px`; with `distortion_k1 = 0` it is the pixel
+    /// map itself.
     pub before_to_after: [f64; 9],
+    /// `none` or `radial` (the lens model asked for).
+    pub lens_model: &'static str,
+    /// k1 of the pixel map (0 when not estimated or not determined).
+    pub distortion_k1: f64,
+    /// The joint fit's k1 and its standard error (null when no fit ran).
+    pub distortion_k1_estimate: Option<f64>,
+    pub distortion_k1_se: Option<f64>,
+    /// Centre of distortion (the image centre) and normalising radius (half
+    /// the diagonal), px.
+    pub distortion_centre_px: [f64; 2],
+    pub distortion_radius_px: f64,
+    /// What the lens fit decided.
+    pub lens_note: Option<String>,
     pub scale: f64,
     /// Rotation in the pixel frame (from the column axis towards the row
     /// axis, i.e. clockwise on screen), degrees.
@@ -364,6 +406,17 @@ impl AlignmentJson {
         let t = &al.before_to_after;
         AlignmentJson {
             before_to_after: t.matrix3(),
+            lens_model: al.lens.mode.name(),
+            distortion_k1: al.lens.lens.k1,
+            distortion_k1_estimate: al
+                .lens
+                .k1_estimate
+                .is_finite()
+                .then_some(al.lens.k1_estimate),
+            distortion_k1_se: al.lens.k1_se.is_finite().then_some(al.lens.k1_se),
+            distortion_centre_px: al.lens.lens.centre_px,
+            distortion_radius_px: al.lens.lens.radius_px,
+            lens_note: al.lens.note.clone(),
             scale: t.scale(),
             rotation_deg: t.rotation_deg(),
             tx_px: t.m[0][2],
@@ -532,9 +585,9 @@ pub fn photos_command(
             false,
         )?,
     )?;
-    let warped = align::warp_rgb(
+    let warped = align::warp::warp_rgb_pair(
         &after,
-        &r.alignment.before_to_after,
+        &r.alignment.pair_map(),
         before.width(),
         before.height(),
     );
@@ -592,7 +645,8 @@ pub fn align_command(
     }
     let (al, gray, wall, _) = align_pair(&before, &after, &ex, &params.align)?;
     let o = OutDir::new(out)?;
-    let warped = align::warp_rgb(&after, &al.before_to_after, before.width(), before.height());
+    let warped =
+        align::warp::warp_rgb_pair(&after, &al.pair_map(), before.width(), before.height());
     o.write("after_warped.png", png_bytes(&warped, false)?)?;
     o.write(
         "matches.png",
