@@ -1,7 +1,7 @@
 //! `treadwear photos` and `treadwear align`.
 
 use crate::error::Result;
-use crate::photo::align::{Backend, Model};
+use crate::photo::align::{Backend, LensMode, Model};
 use crate::pipeline::photos::{align_command, photos_command, CommandParams};
 use std::path::PathBuf;
 
@@ -23,6 +23,16 @@ pub enum ModelArg {
     Affine,
 }
 
+/// Lens model on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum LensArg {
+    /// Pinhole camera: the photos differ by the transform alone.
+    None,
+    /// One radial distortion k1 shared by both photos, estimated with the
+    /// similarity (centred principal point); k1 = 0 unless determined.
+    Radial,
+}
+
 /// Alignment options shared by both commands.
 #[derive(Debug, Clone, clap::Args)]
 pub struct AlignOpts {
@@ -32,6 +42,9 @@ pub struct AlignOpts {
     /// Transform between the photos.
     #[arg(long, value_enum, default_value = "similarity")]
     pub model: ModelArg,
+    /// Lens distortion model of the camera.
+    #[arg(long, value_enum, default_value = "radial")]
+    pub lens: LensArg,
 }
 
 impl AlignOpts {
@@ -44,6 +57,10 @@ impl AlignOpts {
         p.align.ransac.model = match self.model {
             ModelArg::Similarity => Model::Similarity,
             ModelArg::Affine => Model::Affine,
+        };
+        p.align.lens.mode = match self.lens {
+            LensArg::None => LensMode::None,
+            LensArg::Radial => LensMode::Radial,
         };
         p
     }
@@ -91,6 +108,9 @@ pub fn run(args: &Args) -> Result<()> {
         "alignment ({}): scale {:.5}, rotation {:.3} deg, shift ({:.2}, {:.2}) px, {} inliers, residual {:.3} px",
         a.backend, a.scale, a.rotation_deg, a.tx_px, a.ty_px, a.inliers, a.residual_px
     );
+    if let Some(n) = &a.lens_note {
+        println!("lens: {n}");
+    }
     for n in &j.notes {
         println!("note: {n}");
     }
@@ -105,6 +125,9 @@ pub fn run_align(args: &AlignArgs) -> Result<()> {
         "alignment ({}): scale {:.5}, rotation {:.3} deg, shift ({:.2}, {:.2}) px, {} inliers of {} matches, residual {:.3} px",
         a.backend, a.scale, a.rotation_deg, a.tx_px, a.ty_px, a.inliers, a.matches, a.residual_px
     );
+    if let Some(n) = &a.lens_note {
+        println!("lens: {n}");
+    }
     println!("wrote {}", args.out.display());
     Ok(())
 }
