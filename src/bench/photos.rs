@@ -5,7 +5,12 @@
 //! test.toml, campaign.toml two levels up) into a temporary directory, and
 //! `treadwear photos` runs on it in-process. Printed per case and backend:
 //! - `align_px`: RMS over the block region (a grid inside the true before
-//!   contour) of |estimated - true| before -> after mapping, px;
+//!   contour) of |estimated - true| before -> after pixel mapping, px; the
+//!   truth is `Truth::before_px_to_after_px` (through the lens when the case
+//!   has one), the estimate the alignment's composite map `D(S(U(p)))`;
+//! - `k1` / `k1_true`: the estimated radial distortion (`-` when not
+//!   determined and k1 = 0 is used; the joint estimate is then in
+//!   brackets) and the case's true one;
 //! - `mass_%`: photo-derived mass loss against the truth's (the true
 //!   photographed profile's area x width x density), %;
 //! - `prof_mm`: RMS of the wear profile h(x) against the one of the true
@@ -21,7 +26,7 @@ use crate::compare::bottom_curve;
 use crate::error::{Error, Result};
 use crate::io::png_bytes;
 use crate::io::OutDir;
-use crate::photo::align::{rms_difference, Affine2, Backend};
+use crate::photo::align::{rms_map_difference, Backend};
 use crate::pipeline::photos::{photos_command, thread_cpu_s, CommandParams};
 use std::time::Instant;
 
@@ -35,6 +40,9 @@ pub struct Args {
     /// (synth::holdout_cases: another camera set-up and rendering) or `all`.
     #[arg(long, default_value = "standard")]
     pub set: crate::synth::CaseSet,
+    /// Lens model of the alignment: `radial` (default) or `none`.
+    #[arg(long, default_value = "radial")]
+    pub lens: crate::photo::align::LensMode,
 }
 
 fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
@@ -131,12 +139,14 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
             .collect::<Vec<_>>()
     );
     println!(
-        "{:<18} {:<7} {:>5} {:>6} {:>9} {:>8} {:>8} {:>15} {:>15} {:>8}",
+        "{:<18} {:<7} {:>5} {:>6} {:>9} {:>20} {:>8} {:>8} {:>8} {:>15} {:>15} {:>8}",
         "case",
         "backend",
         "MP",
         "inl",
         "align_px",
+        "k1 (+- se)",
+        "k1_true",
         "mass_%",
         "prof_mm",
         "align_s wall/cpu",
@@ -165,13 +175,13 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
             ),
         )
         .map_err(|e| Error::io(camp.join("campaign.toml"), e))?;
-        let m = t.before_to_after;
-        let truth_t = Affine2 { m: [m[0], m[1]] };
+        let k1_true = t.lens.map_or(0.0, |l| l.k1);
         let region = region_points(&t.before_contour_px, 4.0);
         let mp = (pair.before.width() * pair.before.height()) as f64 / 1e6;
         for backend in Backend::available() {
             let mut params = CommandParams::default();
             params.align.backend = backend;
+            params.align.lens.mode = args.lens;
             let out = base.join(format!("out-{}-{}", spec.name, backend.name()));
             let c0 = thread_cpu_s();
             let t0 = Instant::now();
@@ -185,7 +195,19 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
                     continue;
                 }
             };
-            let err = rms_difference(&r.alignment.before_to_after, &truth_t, &region);
+            let al = &r.alignment;
+            let err = rms_map_difference(
+                &|p| al.map_before_to_after(p),
+                &|p| t.before_px_to_after_px(p),
+                &region,
+            );
+            let k1 = if al.lens.used {
+                format!("{:+.5} +- {:.5}", al.lens.lens.k1, al.lens.k1_se)
+            } else if al.lens.k1_estimate.is_finite() {
+                format!("- ({:+.5} +- {:.5})", al.lens.k1_estimate, al.lens.k1_se)
+            } else {
+                "-".into()
+            };
             let mass = 100.0 * (json.mass_loss_mg - t.mass_loss_mg) / t.mass_loss_mg;
             let xs = &r.wear.profile.x_mm;
             let yb = bottom_curve(&t.before_contour_mm, xs);
@@ -217,12 +239,14 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
                 peak_mib: super::peak_memory_mib(),
             };
             println!(
-                "{:<18} {:<7} {:>5.2} {:>6} {:>9.4} {:>+8.2} {:>8.4} {:>7.3}/{:<7} {:>7.3}/{:<7} {:>8}",
+                "{:<18} {:<7} {:>5.2} {:>6} {:>9.4} {:>20} {:>+8.4} {:>+8.2} {:>8.4} {:>7.3}/{:<7} {:>7.3}/{:<7} {:>8}",
                 row.case,
                 backend.name(),
                 row.megapixels,
                 row.inliers,
                 row.align_err_px,
+                k1,
+                k1_true,
                 row.mass_err_pct,
                 row.profile_rms_mm,
                 row.align_wall_s,
