@@ -87,7 +87,9 @@ pub fn paint_block(img: &mut GrayImage, r: [u32; 4], v: u8) {
 
 use treadwear::photo::align::orb::{detect, match_descriptors, MatchParams, OrbParams};
 use treadwear::photo::align::ransac::{ransac, Model, RansacParams};
-use treadwear::photo::align::{align, rms_difference, AlignError, AlignParams, Exclusion};
+use treadwear::photo::align::{
+    align, rms_difference, rms_map_difference, AlignError, AlignParams, Exclusion,
+};
 
 /// Fraction of keypoints of the first image whose match in the second lies
 /// within 3 px of the true position.
@@ -263,6 +265,22 @@ fn pair_alignment_is_sub_pixel() {
     );
     assert!(al.refined > 50);
     assert!(err < 0.05, "block-region RMS error {err} px");
+    // An undistorting camera: the joint lens fit finds k1 within 2 standard
+    // errors of 0, and the stage falls back to the similarity (k1 = 0).
+    println!("lens: {:?}", al.lens.note);
+    assert!(al.lens.k1_estimate.is_finite() && al.lens.k1_se > 0.0);
+    assert!(
+        al.lens.k1_estimate.abs() < 2.0 * al.lens.k1_se,
+        "{:?}",
+        al.lens
+    );
+    assert!(!al.lens.used && al.lens.lens.k1 == 0.0, "{:?}", al.lens);
+    assert!(al
+        .lens
+        .note
+        .as_deref()
+        .unwrap_or("")
+        .contains("standard errors"));
     assert!((al.before_to_after.scale() - 1.0 / 1.02).abs() < 1e-4);
 }
 
@@ -307,4 +325,216 @@ fn different_scenes_are_refused() {
         msg.contains("inliers") && msg.contains("different scenes"),
         "{msg}"
     );
+}
+
+use treadwear::photo::align::lens::{fit_radial, LensParams, PairMap, RadialLens};
+
+/// Correspondences `(before, after)` of a 2400 x 1800 photo pair seen
+/// through `lens`, with the camera move of a remount (shift (27.3, -19.6) px,
+/// -0.9 deg, scale 1.012): 300 points spread over the photo outside the
+/// block, Gaussian noise `sigma` px per coordinate, and every third-plus
+/// point (30 %) an outlier moved 1-20 px in a random direction.
+fn lens_correspondences(
+    lens: &RadialLens,
+    sigma: f64,
+    seed: u64,
+) -> (Affine2, Vec<([f64; 2], [f64; 2])>, Vec<bool>) {
+    let s = Affine2::similarity(1.012, (-0.9f64).to_radians(), 27.3, -19.6);
+    let map = PairMap {
+        similarity: s,
+        lens: *lens,
+    };
+    let mut rng = Rng(seed);
+    let (mut pairs, mut outlier) = (Vec::new(), Vec::new());
+    while pairs.len() < 300 {
+        let p = [20.0 + rng.unit() * 2360.0, 20.0 + rng.unit() * 1760.0];
+        if p[0] > 800.0 && p[0] < 1600.0 && p[1] > 600.0 && p[1] < 1200.0 {
+            continue; // the block
+        }
+        let q = map.before_to_after(p);
+        let mut q = [q[0] + sigma * rng.normal(), q[1] + sigma * rng.normal()];
+        let bad = pairs.len() % 10 < 3;
+        if bad {
+            let (d, a) = (1.0 + 19.0 * rng.unit(), std::f64::consts::TAU * rng.unit());
+            q = [q[0] + d * a.cos(), q[1] + d * a.sin()];
+        }
+        pairs.push((p, q));
+        outlier.push(bad);
+    }
+    (s, pairs, outlier)
+}
+
+/// The similarity-only RANSAC start of the joint fit (as in the stage).
+fn ransac_start(pairs: &[([f64; 2], [f64; 2])]) -> Affine2 {
+    let src: Vec<[f64; 2]> = pairs.iter().map(|p| p.0).collect();
+    let dst: Vec<[f64; 2]> = pairs.iter().map(|p| p.1).collect();
+    let params = RansacParams {
+        threshold: 1.0,
+        ..RansacParams::default()
+    };
+    ransac(&src, &dst, &params).expect("a fit").transform
+}
+
+/// The joint fit recovers a known barrel distortion and similarity from
+/// noisy correspondences with 30 % outliers, at the camera motion of a
+/// remount: k1 within 3 % (and 4 standard errors) of the truth, the pixel
+/// map within 0.005 px RMS over the photo, every outlier rejected.
+#[test]
+fn joint_fit_recovers_k1_and_similarity_with_outliers() {
+    for (k1, seed) in [(-0.004, 31), (-0.006, 32), (0.003, 33)] {
+        let lens = RadialLens::centred(k1, 2400, 1800);
+        let (s, pairs, outlier) = lens_correspondences(&lens, 0.02, seed);
+        let start = ransac_start(&pairs);
+        let f = fit_radial(
+            &pairs,
+            &start,
+            lens.centre_px,
+            lens.radius_px,
+            &LensParams::default(),
+        )
+        .expect("a fit");
+        let truth = PairMap {
+            similarity: s,
+            lens,
+        };
+        let grid: Vec<[f64; 2]> = (0..=12)
+            .flat_map(|i| (0..=9).map(move |j| [200.0 * i as f64, 200.0 * j as f64]))
+            .collect();
+        let err = rms_map_difference(
+            &|p| f.map.before_to_after(p),
+            &|p| truth.before_to_after(p),
+            &grid,
+        );
+        let kept_out = pairs
+            .iter()
+            .zip(&outlier)
+            .filter(|(p, &o)| o && f.pairs.contains(p))
+            .count();
+        let est = f.map.lens.k1;
+        println!("k1 {k1}: estimate {est:.6} +- {:.6}, map error {err:.5} px, {} used, {kept_out} outliers kept", f.k1_se, f.used);
+        assert!((est - k1).abs() < 0.03 * k1.abs(), "k1 {est} vs {k1}");
+        assert!(
+            (est - k1).abs() < 4.0 * f.k1_se,
+            "k1 {est} +- {} vs {k1}",
+            f.k1_se
+        );
+        assert!(f.k1_se < 0.02 * k1.abs(), "se {}", f.k1_se);
+        assert!(err < 0.005, "map error {err} px");
+        assert_eq!(kept_out, 0);
+        assert!(f.used >= 205, "{} used of 210 inliers", f.used);
+    }
+}
+
+/// Undistorted data (k1 = 0): the estimate is within 2 standard errors of
+/// 0, so the stage's rule keeps the similarity; and with no camera motion at
+/// all, k1 is undetermined (a huge standard error or a singular fit).
+#[test]
+fn joint_fit_on_undistorted_data_is_within_two_standard_errors() {
+    let lens = RadialLens::centred(0.0, 2400, 1800);
+    for seed in [41, 42, 43] {
+        let (_, pairs, _) = lens_correspondences(&lens, 0.02, seed);
+        let f = fit_radial(
+            &pairs,
+            &ransac_start(&pairs),
+            lens.centre_px,
+            lens.radius_px,
+            &LensParams::default(),
+        )
+        .expect("a fit");
+        println!("seed {seed}: k1 {:.2e} +- {:.1e}", f.map.lens.k1, f.k1_se);
+        assert!(
+            f.map.lens.k1.abs() < 2.0 * f.k1_se,
+            "k1 {:.2e} +- {:.1e}",
+            f.map.lens.k1,
+            f.k1_se
+        );
+        assert!(f.k1_se < 1e-4);
+    }
+    // no motion: D(U(x)) = x for every k1
+    let mut rng = Rng(44);
+    let pairs: Vec<([f64; 2], [f64; 2])> = (0..100)
+        .map(|k| {
+            let p = [(k % 10) as f64 * 240.0 + 3.0, (k / 10) as f64 * 180.0 + 5.0];
+            (p, [p[0] + 0.02 * rng.normal(), p[1] + 0.02 * rng.normal()])
+        })
+        .collect();
+    let f = fit_radial(
+        &pairs,
+        &Affine2::identity(),
+        lens.centre_px,
+        lens.radius_px,
+        &LensParams::default(),
+    );
+    if let Some(f) = f {
+        println!("no motion: k1 {:.2e} +- {:.1e}", f.map.lens.k1, f.k1_se);
+        assert!(
+            !(f.map.lens.k1.abs() >= 2.0 * f.k1_se),
+            "k1 {} +- {}",
+            f.map.lens.k1,
+            f.k1_se
+        );
+    }
+}
+
+/// The composite map's inverse round-trips to 1e-9 px over the whole photo
+/// and beyond its corners.
+#[test]
+fn pair_map_inverse_round_trips() {
+    for k1 in [-0.006, -0.02, 0.0, 0.01] {
+        let map = PairMap {
+            similarity: Affine2::similarity(0.987, 1.25f64.to_radians(), -33.8, 22.1),
+            lens: RadialLens::centred(k1, 2400, 1800),
+        };
+        let mut worst = 0.0f64;
+        for i in -2..=26 {
+            for j in -2..=20 {
+                let p = [100.0 * i as f64 + 0.37, 100.0 * j as f64 - 0.61];
+                let q = map.after_to_before(map.before_to_after(p));
+                let r = map.before_to_after(map.after_to_before(p));
+                worst = worst.max((q[0] - p[0]).hypot(q[1] - p[1]));
+                worst = worst.max((r[0] - p[0]).hypot(r[1] - p[1]));
+            }
+        }
+        println!("k1 {k1}: worst round trip {worst:.2e} px");
+        assert!(worst < 1e-9, "k1 {k1}: {worst}");
+    }
+}
+
+/// A distorted holdout case (`hx-roll-40`: k1 = -0.004, camera roll, 4:2:0
+/// JPEG) through the photo-pair chain: the composite map agrees with the
+/// generator's exact pixel correspondence to <= 0.1 px RMS over the block
+/// (the similarity alone cannot: 0.09 px against the pinhole similarity,
+/// more against the correspondence), and k1 is recovered within 5 %.
+#[test]
+fn holdout_distorted_case_aligns_through_the_lens() {
+    use treadwear::pipeline::photos::{measure_pair, PairParams};
+    let spec = treadwear::synth::find_case("hx-roll-40").expect("case");
+    let pair = treadwear::synth::render_pair(&spec).expect("rendered");
+    let t = &pair.truth;
+    let k1_true = t.lens.expect("a distorted case").k1;
+    let p = PairParams {
+        align: AlignParams::default(),
+        contour_before: Default::default(),
+        contour_after: Default::default(),
+        wear: Default::default(),
+        length_mm: t.length_mm,
+    };
+    let r = measure_pair(&pair.before, &pair.after, &p).expect("measured");
+    let al = &r.alignment;
+    let region = treadwear::bench::photos::region_points(&t.before_contour_px, 4.0);
+    let err = rms_map_difference(
+        &|p| al.map_before_to_after(p),
+        &|p| t.before_px_to_after_px(p),
+        &region,
+    );
+    println!(
+        "k1 {:.5} +- {:.5} (true {k1_true}), block-region error {err:.4} px; {:?}",
+        al.lens.lens.k1, al.lens.k1_se, al.lens.note
+    );
+    assert!(al.lens.used);
+    assert!((al.lens.lens.k1 - k1_true).abs() < 0.05 * k1_true.abs());
+    assert!(err <= 0.1, "{err} px");
+    // the after contour in the before frame follows the same map
+    let back = al.map_after_to_before(al.map_before_to_after(r.before_px.points[0]));
+    assert!((back[0] - r.before_px.points[0][0]).abs() < 1e-9);
 }

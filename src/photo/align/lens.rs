@@ -18,10 +18,12 @@
 //! Levenberg-Marquardt damping on the distorted-pixel residuals
 //! `D(S(U(x_i))) - y_i`, with Tukey biweights (iteratively reweighted) so
 //! that wrong correspondences drop out. The standard error of `k1` is the
-//! weighted least-squares one at the final weights,
-//! `sigma^2 (J^T W J)^{-1}` with `sigma^2 = sum w |r|^2 / (2 sum w - 5)`.
+//! larger of the weighted least-squares one at the final weights,
+//! `sigma^2 (J^T W J)^{-1}` with `sigma^2 = sum w |r|^2 / (2 sum w - 5)`
+//! (at least `min_scale_px^2`), and a cluster-robust one (cells of R/3:
+//! neighbouring patches have correlated errors).
 //! How well `k1` is determined depends on the camera motion: with no motion
-//! `D(U(x)) = x` for every `k1`. When `|k1| < min_sigmas` standard errors the
+//! `D(U(x)) = x` for every `k1`. When `|k1| < min_sigmas` (3) standard errors the
 //! caller keeps the similarity-only fit (`k1 = 0`).
 //!
 //! Written here: the named crates have no lens model for a pair of photos
@@ -72,7 +74,11 @@ impl std::str::FromStr for LensMode {
 pub struct LensParams {
     /// Estimate a radial distortion or not.
     pub mode: LensMode,
-    /// `k1` is used only when `|k1| >= min_sigmas` standard errors.
+    /// `k1` is used only when `|k1| >= min_sigmas` standard errors. 3, not
+    /// the customary 2: at 2 one in twenty undistorted pairs would take a
+    /// spurious k1 (in `bench photos`, `combined-30` gives 2.1 SE and its
+    /// alignment error grows from 0.0028 to 0.0042 px), while the distorted
+    /// holdout cases are at 39-44 SE.
     pub min_sigmas: f64,
     /// Largest accepted `|k1|` (beyond it the one-coefficient model and its
     /// inverse are not trusted: the fit is treated as failed).
@@ -91,7 +97,7 @@ impl Default for LensParams {
     fn default() -> Self {
         LensParams {
             mode: LensMode::Radial,
-            min_sigmas: 2.0,
+            min_sigmas: 3.0,
             max_abs_k1: 0.1,
             tukey_c: 4.685,
             iterations: 50,
@@ -392,8 +398,36 @@ pub fn fit_radial(
         return None;
     }
     let cov = n.try_inverse()?;
-    let sigma2 = cost / dof;
-    let k1_se = (sigma2 * cov[(4, 4)]).sqrt();
+    // the residual-scale floor also bounds the noise variance from below, so
+    // that exact (noise-free) data do not claim a zero standard error
+    let sigma2 = (cost / dof).max(min_scale * min_scale);
+    // Cluster-robust (sandwich) covariance N^-1 B N^-1 with
+    // B = C/(C-1) sum_cells g_c g_c^T, g_c = sum_{i in cell} w_i J_i^T e_i,
+    // cells of R/3 x R/3 px on the before photo: LK errors of neighbouring
+    // patches share texture, compression and lighting and are correlated,
+    // which the classical formula ignores (it underestimates the error of
+    // k1 on undistorted photos, whose estimates scatter by more than it
+    // says). The larger of the two is reported.
+    let mut cells: std::collections::BTreeMap<(i64, i64), Vector5<f64>> = Default::default();
+    for ((x, y), &wi) in data.iter().zip(&w) {
+        if wi == 0.0 {
+            continue;
+        }
+        let (e, j) = residual_jacobian(&th, *x, *y);
+        let g = cells
+            .entry(((3.0 * x[0]).floor() as i64, (3.0 * x[1]).floor() as i64))
+            .or_insert_with(Vector5::zeros);
+        for (row, jr) in j.iter().enumerate() {
+            *g += wi * e[row] * Vector5::from_row_slice(jr);
+        }
+    }
+    let nc = cells.len() as f64;
+    let mut bm = Matrix5::zeros();
+    for g in cells.values() {
+        bm += g * g.transpose();
+    }
+    let sandwich = cov * bm * cov * (nc / (nc - 1.0).max(1.0));
+    let k1_se = (sigma2 * cov[(4, 4)]).max(sandwich[(4, 4)]).sqrt();
     let [a, b, tx, ty, k1] = th;
     // Back to pixels: S(p) = A p + (c - A c + R t^).
     let similarity = Affine2 {

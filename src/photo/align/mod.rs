@@ -19,7 +19,7 @@
 //! 6. with `--lens radial` (the default), one radial lens distortion k1
 //!    shared by both photos is estimated jointly with the similarity on the
 //!    refined correspondences ([`lens`]); it is kept only when it is
-//!    determined (|k1| >= 2 standard errors), else the similarity alone is
+//!    determined (|k1| >= 3 standard errors), else the similarity alone is
 //!    the result (k1 = 0);
 //! 7. the after photo is warped into the before frame ([`warp`]).
 //!
