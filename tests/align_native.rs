@@ -329,6 +329,9 @@ fn different_scenes_are_refused() {
 
 use treadwear::photo::align::lens::{fit_radial, LensParams, PairMap, RadialLens};
 
+/// A correspondence (before px, after px).
+type Pair = ([f64; 2], [f64; 2]);
+
 /// Correspondences `(before, after)` of a 2400 x 1800 photo pair seen
 /// through `lens`, with the camera move of a remount (shift (27.3, -19.6) px,
 /// -0.9 deg, scale 1.012): 300 points spread over the photo outside the
@@ -338,7 +341,7 @@ fn lens_correspondences(
     lens: &RadialLens,
     sigma: f64,
     seed: u64,
-) -> (Affine2, Vec<([f64; 2], [f64; 2])>, Vec<bool>) {
+) -> (Affine2, Vec<Pair>, Vec<bool>) {
     let s = Affine2::similarity(1.012, (-0.9f64).to_radians(), 27.3, -19.6);
     let map = PairMap {
         similarity: s,
@@ -468,7 +471,7 @@ fn joint_fit_on_undistorted_data_is_within_two_standard_errors() {
     if let Some(f) = f {
         println!("no motion: k1 {:.2e} +- {:.1e}", f.map.lens.k1, f.k1_se);
         assert!(
-            !(f.map.lens.k1.abs() >= 2.0 * f.k1_se),
+            f.k1_se.is_nan() || f.map.lens.k1.abs() < 2.0 * f.k1_se,
             "k1 {} +- {}",
             f.map.lens.k1,
             f.k1_se

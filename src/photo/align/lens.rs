@@ -289,7 +289,7 @@ pub fn fit_radial(
     radius_px: f64,
     params: &LensParams,
 ) -> Option<LensFit> {
-    if pairs.len() < 8 || !(radius_px > 0.0) {
+    if pairs.len() < 8 || radius_px.is_nan() || radius_px <= 0.0 {
         return None;
     }
     let c = centre_px;
