@@ -872,8 +872,8 @@ fn between_corners(a: f64, len: f64, spans: usize) -> f64 {
 /// The glued top of a block contour (module doc): the run of consecutive
 /// points on one horizontal line (within 1e-9 of the contour's size) that
 /// spans the largest x-extent, traversed in -x (the top of a counter-clockwise
-/// block), at least a quarter of the contour's width long and within 5 % of
-/// its height from the highest point. Returns its first (top-right corner)
+/// block), within 5 % of its height from the highest point, with both ends
+/// within 5 % of the width from the contour's x extremes. Returns its first (top-right corner)
 /// and last (top-left corner) point index; `None` if there is no such run
 /// (an ellipse, a contour with a noisy top).
 fn find_glued_top(pts: &[[f64; 2]]) -> Option<(usize, usize)> {
@@ -910,7 +910,13 @@ fn find_glued_top(pts: &[[f64; 2]]) -> Option<(usize, usize)> {
         k += len;
     }
     let (first, last, extent) = best?;
-    (extent >= 0.25 * w && pts[first][1] >= b[3] - 0.05 * h).then_some((first, last))
+    // The run must be the whole top: its ends are the top corners, near the
+    // contour's x extremes (sides lean a few tenths of a mm at most). A
+    // contour whose top is only partly on the line (a photo whose top row
+    // was not level) keeps the unconstrained fit.
+    let ends = (b[2] - pts[first][0]).max(pts[last][0] - b[0]);
+    (extent >= 0.25 * w && ends <= 0.05 * w && pts[first][1] >= b[3] - 0.05 * h)
+        .then_some((first, last))
 }
 
 /// Fit the smoothing spline to a closed contour (see the module doc).
@@ -1176,6 +1182,23 @@ mod tests {
         let p = free.spline.eval(t);
         let miss = (p[0] - l).hypot(p[1]);
         assert!(miss > 3.0 * sigma, "unconstrained corner miss {miss}");
+        // A top that is on the line over part of its length only (a photo
+        // whose top row was not level: the last 6 mm drop to y = -0.2) is not
+        // taken as the glued top.
+        let mut stepped: Vec<[f64; 2]> = c
+            .points
+            .iter()
+            .copied()
+            .filter(|p| !(p[0] > 29.0 && p[1] < 0.0 && p[1] > -0.3))
+            .collect();
+        for p in stepped.iter_mut() {
+            if p[1] == 0.0 && p[0] > 24.0 {
+                p[1] = -0.2 * (p[0] - 24.0) / 6.0;
+            }
+        }
+        let part =
+            fit_smoothing_spline(&Contour::new(stepped), &SmoothingParams::default()).unwrap();
+        assert!(part.spline.sharp_corners().is_empty());
         // A circle has no glued top.
         let circ = fit_smoothing_spline(&circle(3.0, 300), &SmoothingParams::default()).unwrap();
         assert!(circ.spline.sharp_corners().is_empty());
