@@ -58,7 +58,12 @@
 //! then the intersection of the fitted side with the top line, and every
 //! point of the spline between the corners lies on the top line exactly.
 //! The constrained normal equations are two sparse SPD systems, for x (with
-//! the merged corner unknowns) and for y (top values eliminated).
+//! the merged corner unknowns) and for y (top values eliminated). A top line
+//! that is straight but not level (a photo taken with a tilted camera, closed
+//! along the tilted line) is handled in the frame where it is level: the
+//! fit is invariant under rotation, so the points are rotated, fitted and
+//! the control points rotated back (equal points stay equal: the corners
+//! stay sharp).
 //!
 //! Default budget: `s = m sigma^2` (m points) with the noise level `sigma`
 //! estimated from the data (median of the normal components of second
@@ -869,6 +874,75 @@ fn between_corners(a: f64, len: f64, spans: usize) -> f64 {
     }
 }
 
+/// Points rotated by `angle` (rad, counter-clockwise) about the origin.
+fn rotate(pts: &[[f64; 2]], angle: f64) -> Vec<[f64; 2]> {
+    let (sn, cs) = angle.sin_cos();
+    pts.iter()
+        .map(|p| [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1]])
+        .collect()
+}
+
+/// Rotation (rad) that makes a straight but tilted top line level: the
+/// longest run of consecutive collinear segments (within 1e-9 of the
+/// contour's size, after densifying) that is traversed within 10 degrees of
+/// -x, lies in the top 5 % of the height and is at least a quarter of the
+/// width long. 0 when there is none or it is level already.
+fn top_line_tilt(pts: &[[f64; 2]]) -> f64 {
+    let m = pts.len();
+    if m < 8 {
+        return 0.0;
+    }
+    let b = Contour {
+        points: pts.to_vec(),
+    }
+    .bbox();
+    let (w, h) = (b[2] - b[0], b[3] - b[1]);
+    let tol = 1e-9 * (w + h);
+    let mut best: Option<([f64; 2], f64)> = None;
+    let mut k = 0;
+    while k < m {
+        let a = pts[k];
+        let q = pts[(k + 1) % m];
+        let len0 = (q[0] - a[0]).hypot(q[1] - a[1]);
+        if len0 == 0.0 {
+            k += 1;
+            continue;
+        }
+        let d = [(q[0] - a[0]) / len0, (q[1] - a[1]) / len0];
+        // Extend while the next points stay on the line and move forward.
+        let mut j = k + 1;
+        let mut along = len0;
+        while j < k + m - 1 {
+            let r = pts[(j + 1) % m];
+            let v = [r[0] - a[0], r[1] - a[1]];
+            let off = (v[0] * d[1] - v[1] * d[0]).abs();
+            let s = v[0] * d[0] + v[1] * d[1];
+            if off > tol || s <= along {
+                break;
+            }
+            along = s;
+            j += 1;
+        }
+        let high = a[1].min(pts[j % m][1]) >= b[3] - 0.05 * h;
+        if high
+            && d[0] < -(10f64.to_radians().cos())
+            && along >= 0.25 * w
+            && best.is_none_or(|(_, l)| along > l)
+        {
+            best = Some((d, along));
+        }
+        k = j;
+    }
+    match best {
+        Some((d, _)) if d[1] != 0.0 => {
+            // Rotate d onto (-1, 0).
+            let ang = d[1].atan2(d[0]);
+            std::f64::consts::PI.copysign(ang) - ang
+        }
+        _ => 0.0,
+    }
+}
+
 /// The glued top of a block contour (module doc): the run of consecutive
 /// points on one horizontal line (within 1e-9 of the contour's size) that
 /// spans the largest x-extent, traversed in -x (the top of a counter-clockwise
@@ -945,6 +1019,17 @@ pub fn fit_smoothing_spline(
         }
     }
     let mut c = Contour::new(densify(&contour.deduplicated().points));
+    // A top line that is straight but not level (an after photo in its own,
+    // rotated frame): fit in the frame where it is level (the P-spline fit is
+    // invariant under rotation), rotate the control points back.
+    let tilt = if params.glued_top {
+        top_line_tilt(&c.points)
+    } else {
+        0.0
+    };
+    if tilt != 0.0 {
+        c.points = rotate(&c.points, tilt);
+    }
     let top_run = if params.glued_top {
         find_glued_top(&c.points)
     } else {
@@ -1026,13 +1111,17 @@ pub fn fit_smoothing_spline(
         result = search_lambda(&design, pts, &w, s, scale)?;
     }
     let (coef, rss, best_lg) = result;
-    let spline = BSpline::from_control_points(coef);
+    let mut spline = BSpline::from_control_points(coef);
     let mut max_dev: f64 = 0.0;
     let mut sum2 = 0.0;
     for (p, &tk) in pts.iter().zip(&t) {
         let (_, d) = spline.project_from(*p, tk);
         max_dev = max_dev.max(d);
         sum2 += d * d;
+    }
+    if tilt != 0.0 {
+        // Equal control points stay equal, so the sharp corners are kept.
+        spline = BSpline::from_control_points(rotate(spline.control_points(), -tilt));
     }
     Ok(SplineFit {
         spline,
@@ -1106,9 +1195,11 @@ mod tests {
 
     /// Goal: the glued-top fit (module doc) of a noisy block has its top on
     /// y = 0 exactly between two sharp corners, and each corner is where the
-    /// fitted side meets the top line: within a few noise sigmas of the true
+    /// fitted side meets the top line: within one noise sigma of the true
     /// corner, where the unconstrained periodic fit rounds the corner off by
-    /// several sigma. Sketch: 30 x 11 mm rectangle with the sides leaning
+    /// several sigma; the same for the block tilted by 0.8 degrees (top on
+    /// the tilted line to 1e-12 mm); a top level over part of its length only
+    /// and a circle get no glued top. Sketch: 30 x 11 mm rectangle with the sides leaning
     /// 1 degree outwards, 40 points per mm, normal scatter 0.005 mm on the
     /// sides and the bottom, the top exact (as the contour stage closes it).
     #[test]
@@ -1199,6 +1290,29 @@ mod tests {
         let part =
             fit_smoothing_spline(&Contour::new(stepped), &SmoothingParams::default()).unwrap();
         assert!(part.spline.sharp_corners().is_empty());
+        // The same block photographed 0.8 degrees tilted (a contour closed
+        // along the tilted top line): the fit in the level frame, rotated
+        // back, has its top on the tilted line and its corners at the
+        // rotated corners.
+        let tilt = 0.8f64.to_radians();
+        let tilted = Contour::new(rotate(&c.points, tilt));
+        let tf = fit_smoothing_spline(&tilted, &SmoothingParams::default()).unwrap();
+        let ts = &tf.spline;
+        let tc2 = ts.sharp_corners().to_vec();
+        assert_eq!(tc2.len(), 2, "{tc2:?}");
+        let want = rotate(&[[l, 0.0], [0.0, 0.0]], tilt);
+        for (t, w) in tc2.iter().zip(&want) {
+            let p = ts.eval(*t);
+            assert!((p[0] - w[0]).hypot(p[1] - w[1]) < sigma, "{p:?} vs {w:?}");
+        }
+        let (sn, cs) = tilt.sin_cos();
+        for k in 0..=200 {
+            let t = tc2[0] + (tc2[1] - tc2[0]) * k as f64 / 200.0;
+            let p = ts.eval(t);
+            // Distance from the tilted top line through the origin.
+            let off = (-sn * p[0] + cs * p[1]).abs();
+            assert!(off < 1e-12, "tilted top at t = {t}: {p:?}, {off}");
+        }
         // A circle has no glued top.
         let circ = fit_smoothing_spline(&circle(3.0, 300), &SmoothingParams::default()).unwrap();
         assert!(circ.spline.sharp_corners().is_empty());
