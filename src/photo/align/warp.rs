@@ -112,11 +112,18 @@ pub fn warp_rgb(after: &RgbImage, before_to_after: &Affine2, width: u32, height:
 /// Warp `after` into the before frame through the composite pair map
 /// (lens distortion included): output pixel `p` takes the bilinear sample of
 /// `after` at `map.before_to_after(p)`; outside the after photo is black.
-/// With k1 = 0 it is [`warp_rgb`] of the similarity.
+/// With k1 = 0 it is [`warp_rgb`] of the similarity. With a lens the map is
+/// evaluated exactly on a grid of every [`WARP_GRID`] px and interpolated
+/// bilinearly in between (undistorting every pixel by Newton's method would
+/// cost about as much as the rest of the photos command). The
+/// interpolation error is at most `G^2/8 (|f_xx| + |f_yy|) <= 1.5 G^2 |k1| / R`
+/// px (second derivatives of the cubic radial term `<= 6 |k1| / R`): 4e-4 px
+/// for k1 = -0.006, R = 1500 px.
 pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -> RgbImage {
     if map.lens.k1 == 0.0 {
         return warp_rgb(after, &map.similarity, width, height);
     }
+    let grid = MapGrid::new(map, width, height);
     let (aw, ah) = after.dimensions();
     let src = after.as_raw();
     let mut out = vec![0u8; (width * height * 3) as usize];
@@ -125,7 +132,7 @@ pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -
     for j in 0..height as usize {
         let row = &mut out[j * width as usize * 3..(j + 1) * width as usize * 3];
         for (i, o) in row.chunks_exact_mut(3).enumerate() {
-            let [x, y] = map.before_to_after([i as f64, j as f64]);
+            let [x, y] = grid.at(i, j);
             if x >= 0.0 && y >= 0.0 && x <= maxx && y <= maxy {
                 let x0 = (x as u32).min(aw.saturating_sub(2));
                 let y0 = (y as u32).min(ah.saturating_sub(2));
@@ -145,6 +152,70 @@ pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -
         }
     }
     RgbImage::from_raw(width, height, out).expect("buffer size")
+}
+
+/// Grid step of [`warp_rgb_pair`], px.
+pub const WARP_GRID: usize = 8;
+
+/// A pair map sampled exactly every [`WARP_GRID`] px (and on the last row
+/// and column), bilinearly interpolated in between.
+pub struct MapGrid {
+    cols: Vec<usize>,
+    rows: Vec<usize>,
+    nodes: Vec<[f64; 2]>,
+}
+
+impl MapGrid {
+    /// Sample `map.before_to_after` on the grid of a `width` x `height` frame.
+    pub fn new(map: &PairMap, width: u32, height: u32) -> Self {
+        let axis = |n: u32| -> Vec<usize> {
+            let last = n.max(1) as usize - 1;
+            let mut v: Vec<usize> = (0..=last).step_by(WARP_GRID).collect();
+            if *v.last().expect("non-empty") != last {
+                v.push(last);
+            }
+            v
+        };
+        let (cols, rows) = (axis(width), axis(height));
+        let mut nodes = Vec::with_capacity(cols.len() * rows.len());
+        for &r in &rows {
+            for &c in &cols {
+                nodes.push(map.before_to_after([c as f64, r as f64]));
+            }
+        }
+        MapGrid { cols, rows, nodes }
+    }
+
+    /// The interpolated map at pixel `(i, j)`.
+    #[inline]
+    pub fn at(&self, i: usize, j: usize) -> [f64; 2] {
+        let l = (i / WARP_GRID).min(self.cols.len().saturating_sub(2));
+        let k = (j / WARP_GRID).min(self.rows.len().saturating_sub(2));
+        let nc = self.cols.len();
+        let (c0, c1) = (self.cols[l], self.cols[(l + 1).min(nc - 1)]);
+        let (r0, r1) = (self.rows[k], self.rows[(k + 1).min(self.rows.len() - 1)]);
+        let fx = if c1 > c0 {
+            (i - c0) as f64 / (c1 - c0) as f64
+        } else {
+            0.0
+        };
+        let fy = if r1 > r0 {
+            (j - r0) as f64 / (r1 - r0) as f64
+        } else {
+            0.0
+        };
+        let l1 = (l + 1).min(nc - 1);
+        let k1 = (k + 1).min(self.rows.len() - 1);
+        let (a, b) = (self.nodes[k * nc + l], self.nodes[k * nc + l1]);
+        let (c, d) = (self.nodes[k1 * nc + l], self.nodes[k1 * nc + l1]);
+        let mut q = [0.0; 2];
+        for t in 0..2 {
+            let top = a[t] + fx * (b[t] - a[t]);
+            let bot = c[t] + fx * (d[t] - c[t]);
+            q[t] = top + fy * (bot - top);
+        }
+        q
+    }
 }
 
 /// Apply a transform to a list of points.
@@ -240,6 +311,46 @@ mod tests {
                 "{got:?} {want:?}"
             );
         }
+    }
+
+    #[test]
+    fn map_grid_is_exact_on_nodes_and_within_its_bound_between() {
+        use super::super::lens::RadialLens;
+        let (w, h) = (2401u32, 1803u32);
+        let map = PairMap {
+            similarity: Affine2::similarity(1.015, -1.35f64.to_radians(), -44.3, -25.7),
+            lens: RadialLens::centred(-0.006, w, h),
+        };
+        let g = MapGrid::new(&map, w, h);
+        let bound = 1.5 * (WARP_GRID * WARP_GRID) as f64 * 0.006 / map.lens.radius_px;
+        let mut worst = 0.0f64;
+        for (i, j) in [
+            (0, 0),
+            (8, 16),
+            (2400, 1802),
+            (2400, 0),
+            (0, 1802),
+            (1203, 905),
+            (3, 1801),
+            (2399, 5),
+        ] {
+            let e = map.before_to_after([i as f64, j as f64]);
+            let q = g.at(i, j);
+            let d = (q[0] - e[0]).hypot(q[1] - e[1]);
+            if i % WARP_GRID == 0 && j % WARP_GRID == 0 || (i == 2400 && j == 1802) {
+                assert!(d < 1e-9, "node ({i}, {j}): {d}");
+            }
+            worst = worst.max(d);
+        }
+        for j in (0..h as usize).step_by(37) {
+            for i in (0..w as usize).step_by(41) {
+                let e = map.before_to_after([i as f64, j as f64]);
+                let q = g.at(i, j);
+                worst = worst.max((q[0] - e[0]).hypot(q[1] - e[1]));
+            }
+        }
+        assert!(worst <= bound, "{worst} > {bound}");
+        assert!(worst > 0.0);
     }
 
     #[test]
