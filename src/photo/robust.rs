@@ -1544,6 +1544,182 @@ fn refine_edges_skip(
     (out, measured)
 }
 
+/// Weighted polynomial fit (degree 1 or 2) of the offsets `d` (NaN = no
+/// measurement, circular) around vertex `i` with a Gaussian of `sig`
+/// vertices, window +-3 sig. Returns the coefficients `[c0, c1, c2]` of
+/// `c0 + c1 j + c2 j^2` (c2 = 0 for degree 1), `None` if the window holds
+/// too few measurements. Written by hand: a 3x3 normal-equation solve per
+/// vertex, no need for a linear-algebra crate here.
+fn local_poly(d: &[f64], i: usize, sig: f64, degree: usize) -> Option<[f64; 3]> {
+    let n = d.len() as i64;
+    let r = ((3.0 * sig).ceil() as i64).min((n - 1) / 2);
+    let mut m = [[0.0f64; 3]; 3];
+    let mut b = [0.0f64; 3];
+    let mut cnt = 0;
+    for j in -r..=r {
+        let v = d[(i as i64 + j).rem_euclid(n) as usize];
+        if v.is_nan() {
+            continue;
+        }
+        cnt += 1;
+        let x = j as f64 / sig.max(1e-9);
+        let w = (-0.5 * x * x).exp();
+        let p = [1.0, x, x * x];
+        for a in 0..3 {
+            b[a] += w * p[a] * v;
+            for c in 0..3 {
+                m[a][c] += w * p[a] * p[c];
+            }
+        }
+    }
+    let k = degree + 1;
+    if cnt < 2 * k + 1 {
+        return None;
+    }
+    // Gaussian elimination with partial pivoting on the k x k system.
+    for col in 0..k {
+        let piv = (col..k).max_by(|&p, &q| m[p][col].abs().total_cmp(&m[q][col].abs()))?;
+        if m[piv][col].abs() < 1e-12 {
+            return None;
+        }
+        m.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..k {
+            let f = m[row][col] / m[col][col];
+            for c in col..k {
+                m[row][c] -= f * m[col][c];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut c = [0.0f64; 3];
+    for row in (0..k).rev() {
+        let mut s = b[row];
+        for cc in row + 1..k {
+            s -= m[row][cc] * c[cc];
+        }
+        c[row] = s / m[row][row];
+    }
+    let s = sig.max(1e-9);
+    Some([c[0], c[1] / s, c[2] / (s * s)])
+}
+
+/// Median chroma contrast-to-noise of the points `at`: the chroma feature's
+/// mean at 2, 3, 4 `model_sigma` outside minus inside along the outward
+/// normal (as in `chroma_edge_points`), over the feature noise. NaN if no
+/// point is used.
+fn chroma_cnr(
+    feature: &GrayF32,
+    noise: f64,
+    base: &[[f64; 2]],
+    normals: &[[f64; 2]],
+    at: &[bool],
+    model_sigma: f64,
+) -> f64 {
+    let mut r: Vec<f64> = (0..base.len())
+        .filter(|&i| at[i])
+        .map(|i| {
+            let (p, nr) = (base[i], normals[i]);
+            let (mut a, mut b) = (0.0, 0.0);
+            for k in [2.0, 3.0, 4.0] {
+                let t = k * model_sigma;
+                a += sample(feature, p[0] - t * nr[0], p[1] - t * nr[1]);
+                b += sample(feature, p[0] + t * nr[0], p[1] + t * nr[1]);
+            }
+            (b - a) / 3.0 / noise.max(1e-12)
+        })
+        .collect();
+    if r.is_empty() {
+        return f64::NAN;
+    }
+    let k = r.len() / 2;
+    *r.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
+}
+
+/// Widths for [`smooth_points_adaptive`] from the edge's contrast-to-noise
+/// `cnr` (step `A` over the noise `s_n`): a blurred step of width `sigma`
+/// located in white noise has a position scatter of about
+/// `sd = sqrt(2 sqrt(pi) sigma) s_n / A` px (the Cramer-Rao bound of the 1-D
+/// edge position). A Gaussian average over `w` vertices shrinks white noise
+/// by `sqrt(2 sqrt(pi) w)`, so `w_max = (sd / EDGE_NOISE_TARGET_PX)^2 /
+/// (2 sqrt(pi))` brings it to the target (within `[sig_min, sig_cap]`), and the
+/// bias budget is `EDGE_BIAS_PER_SD` x `sd` (a clean edge tolerates little
+/// bias, a noisy one more). `None` when the widest width is the narrowest (no
+/// second pass needed) or `cnr` is not finite.
+fn adaptive_widths(cnr: f64, model_sigma: f64, sig_min: f64, sig_cap: f64) -> Option<(f64, f64)> {
+    if !cnr.is_finite() || cnr <= 0.0 {
+        return None;
+    }
+    let c = 2.0 * std::f64::consts::PI.sqrt();
+    let sd = (c * model_sigma).sqrt() / cnr;
+    let w = ((sd / EDGE_NOISE_TARGET_PX).powi(2) / c).min(sig_cap);
+    (w > sig_min).then_some((w, EDGE_BIAS_PER_SD * sd))
+}
+
+/// Target position noise of the chroma edge after the adaptive pass, px.
+const EDGE_NOISE_TARGET_PX: f64 = 0.01;
+/// Bias budget of the adaptive pass in units of the single-point scatter.
+const EDGE_BIAS_PER_SD: f64 = 1.5;
+
+/// Curvature-adaptive smoothing of edge points along a contour (step 6b,
+/// chroma edge; not in the paper). A fixed Gaussian average along the edge
+/// trades noise for a bias of about `|p''| sigma^2` (local linear fit,
+/// `p''/2` the quadratic coefficient per vertex^2) where the edge bends
+/// (rounded corners). Each point (`xs`, `ys`: its coordinates, NaN = not
+/// smoothed, circular order) gets the widest Gaussian (in vertices, at most
+/// `sig_max`) whose bias stays within `tol` px: `|p''|/2` is measured by a
+/// local quadratic fit at `sig_max`, the width is `sqrt(tol / (|p''|/2))`
+/// clamped to `[sig_min, sig_max]`, then the minimum of that over
+/// +-`sig_max` vertices (the window narrows before it reaches a bend), and
+/// the point is the value of a local *linear* fit of each coordinate at that
+/// width (no bias from a slope, nor at the ends of a run of points). The
+/// bend is measured at the widest scale, so a bend much shorter than
+/// `sig_max` is underestimated: the rounded corners of a block are longer
+/// than the widest width used (at most the particle radius, a fraction of
+/// the corner radius), which the unit test states.
+fn smooth_points_adaptive(
+    xs: &[f64],
+    ys: &[f64],
+    sig_min: f64,
+    sig_max: f64,
+    tol: f64,
+) -> Vec<[f64; 2]> {
+    let n = xs.len();
+    let lim: Vec<f64> = (0..n)
+        .map(|i| {
+            if xs[i].is_nan() {
+                return sig_max;
+            }
+            match (local_poly(xs, i, sig_max, 2), local_poly(ys, i, sig_max, 2)) {
+                (Some(a), Some(b)) => {
+                    let c2 = (a[2] * a[2] + b[2] * b[2]).sqrt();
+                    if c2 > 1e-12 {
+                        (tol / c2).sqrt().clamp(sig_min, sig_max)
+                    } else {
+                        sig_max
+                    }
+                }
+                _ => sig_min,
+            }
+        })
+        .collect();
+    let r = sig_max.ceil() as i64;
+    (0..n)
+        .map(|i| {
+            if xs[i].is_nan() {
+                return [f64::NAN, f64::NAN];
+            }
+            let s = (-r..=r)
+                .map(|j| lim[(i as i64 + j).rem_euclid(n as i64) as usize])
+                .fold(sig_max, f64::min);
+            [
+                local_poly(xs, i, s, 1).map_or(xs[i], |c| c[0]),
+                local_poly(ys, i, s, 1).map_or(ys[i], |c| c[0]),
+            ]
+        })
+        .collect()
+}
+
 /// Gaussian along rows only (horizontal), edges clamped.
 fn gaussian_rows(img: &GrayF32, sigma: f32) -> GrayF32 {
     let k = super::gaussian_kernel(sigma);
@@ -2114,6 +2290,38 @@ pub(crate) fn contour_robust(
                     cm[i] = cm_h[i];
                 }
             }
+            // Second, curvature-adaptive pass along the edge over the chroma
+            // points (see `smooth_points_adaptive`); noise level and bias
+            // budget come from the chroma contrast-to-noise of these points.
+            let use_pt: Vec<bool> = (0..n).map(|i| !skip[i] && cm[i]).collect();
+            let cnr = chroma_cnr(
+                &cue.feature,
+                cue.feature_noise,
+                &base,
+                &normals,
+                &use_pt,
+                model_sigma,
+            );
+            if let Some((sig_max, tol)) = adaptive_widths(
+                cnr,
+                model_sigma,
+                rp.offset_smoothing_px.max(1.0),
+                (prad as f64).max(rp.offset_smoothing_px),
+            ) {
+                let xs: Vec<f64> = (0..n)
+                    .map(|i| if use_pt[i] { cp[i][0] } else { f64::NAN })
+                    .collect();
+                let ys: Vec<f64> = (0..n)
+                    .map(|i| if use_pt[i] { cp[i][1] } else { f64::NAN })
+                    .collect();
+                let sp =
+                    smooth_points_adaptive(&xs, &ys, rp.offset_smoothing_px.max(1.0), sig_max, tol);
+                for i in 0..n {
+                    if use_pt[i] {
+                        cp[i] = sp[i];
+                    }
+                }
+            }
             // Chroma points replace the luma ones; then the unmeasured runs
             // are bridged again between the merged measured points.
             for i in 0..n {
@@ -2220,6 +2428,133 @@ mod tests {
     use super::*;
     use crate::photo::testscene::Scene;
     use crate::photo::{contour_from_photo, ContourParams};
+
+    /// Closed rounded rectangle (half-sizes `a`, `b`, corner radius `rc`)
+    /// sampled every ~1 px of arc, counter-clockwise in image coordinates
+    /// with its outward normals; and the distance of a point to it.
+    fn rounded_rect(a: f64, b: f64, rc: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let (ha, hb) = (a - rc, b - rc);
+        let mut p = Vec::new();
+        let mut nrm = Vec::new();
+        let centres = [[ha, hb], [-ha, hb], [-ha, -hb], [ha, -hb]];
+        let straight = [2.0 * ha, 2.0 * hb, 2.0 * ha, 2.0 * hb];
+        for k in 0..4 {
+            let c = centres[k];
+            let th0 = k as f64 * std::f64::consts::FRAC_PI_2;
+            let m = (rc * std::f64::consts::FRAC_PI_2).round() as usize;
+            for j in 0..m {
+                let th = th0 + j as f64 / m as f64 * std::f64::consts::FRAC_PI_2;
+                nrm.push([th.cos(), th.sin()]);
+                p.push([c[0] + rc * th.cos(), c[1] + rc * th.sin()]);
+            }
+            let th = th0 + std::f64::consts::FRAC_PI_2;
+            let (nx, ny) = (th.cos(), th.sin());
+            let (tx, ty) = (-ny, nx);
+            let l = straight[k];
+            let start = [c[0] + rc * nx, c[1] + rc * ny];
+            for j in 0..l.round() as usize {
+                nrm.push([nx, ny]);
+                p.push([start[0] + tx * j as f64, start[1] + ty * j as f64]);
+            }
+        }
+        (p, nrm)
+    }
+
+    fn dist_rounded_rect(q: [f64; 2], a: f64, b: f64, rc: f64) -> f64 {
+        let (dx, dy) = (q[0].abs() - (a - rc), q[1].abs() - (b - rc));
+        let outside = (dx.max(0.0).powi(2) + dy.max(0.0).powi(2)).sqrt();
+        (outside + dx.max(dy).min(0.0) - rc).abs()
+    }
+
+    #[test]
+    fn adaptive_edge_smoothing_beats_a_fixed_width_and_keeps_the_corners() {
+        let (a, b, rc) = (150.0, 100.0, 40.0);
+        let (truth, nrm) = rounded_rect(a, b, rc);
+        let n = truth.len();
+        // Gaussian noise of 0.3 px along the normal (deterministic), and a
+        // run of 40 unmeasured points on one straight side.
+        let mut state: u64 = 0x9E3779B97F4A7C15;
+        let mut uni = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let sd = 0.3;
+        let (mut xs, mut ys) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            let e = (uni() + uni() + uni() + uni() - 2.0) * 3f64.sqrt() * sd;
+            xs[i] = truth[i][0] + e * nrm[i][0];
+            ys[i] = truth[i][1] + e * nrm[i][1];
+        }
+        let gap = 120..160;
+        for i in gap.clone() {
+            xs[i] = f64::NAN;
+            ys[i] = f64::NAN;
+        }
+        let used = |i: usize| !gap.contains(&i);
+        let in_corner = |q: [f64; 2]| q[0].abs() > a - rc && q[1].abs() > b - rc;
+        let err = |q: [f64; 2]| dist_rounded_rect(q, a, b, rc);
+        let rms = |pts: &dyn Fn(usize) -> [f64; 2]| {
+            let v: Vec<f64> = (0..n).filter(|&i| used(i)).map(|i| err(pts(i))).collect();
+            (v.iter().map(|e| e * e).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        let (sig_min, sig_max, tol) = (1.5, 20.0, 0.15);
+        let ad = smooth_points_adaptive(&xs, &ys, sig_min, sig_max, tol);
+        let fixed = |s: f64| -> Vec<[f64; 2]> {
+            (0..n)
+                .map(
+                    |i| match (local_poly(&xs, i, s, 1), local_poly(&ys, i, s, 1)) {
+                        (Some(u), Some(v)) => [u[0], v[0]],
+                        _ => [xs[i], ys[i]],
+                    },
+                )
+                .collect()
+        };
+        let (f8, f15) = (fixed(8.0), fixed(sig_min));
+        let r_raw = rms(&|i| [xs[i], ys[i]]);
+        let r_ad = rms(&|i| ad[i]);
+        let r_f8 = rms(&|i| f8[i]);
+        let r_f15 = rms(&|i| f15[i]);
+        assert!((r_raw - sd).abs() < 0.03, "raw {r_raw}");
+        // Wide where straight, narrow at the corners: below both fixed widths.
+        assert!(r_ad < 0.75 * r_f8, "adaptive {r_ad}, fixed 8 {r_f8}");
+        assert!(r_ad < 0.85 * r_f15, "adaptive {r_ad}, fixed 1.5 {r_f15}");
+        // Corners (radius 40 px): the fixed 8-vertex fit cuts them by about
+        // sigma^2 / (2 R) = 0.8 px; the adaptive pass stays within its bias
+        // budget plus a few noise widths (0.15 + 0.35 px).
+        let cmax = |pts: &[[f64; 2]]| {
+            (0..n)
+                .filter(|&i| in_corner(truth[i]))
+                .map(|i| err(pts[i]))
+                .fold(0.0, f64::max)
+        };
+        assert!(cmax(&f8) > 0.7, "fixed 8 corner {}", cmax(&f8));
+        assert!(cmax(&ad) < 0.5, "adaptive corner {}", cmax(&ad));
+        // Straight parts: well below the raw noise (white noise over up to
+        // 30 vertices), also next to the unmeasured run (local linear fit).
+        let straight: Vec<f64> = (0..n)
+            .filter(|&i| used(i) && !in_corner(truth[i]))
+            .map(|i| err(ad[i]))
+            .collect();
+        let rs = (straight.iter().map(|e| e * e).sum::<f64>() / straight.len() as f64).sqrt();
+        assert!(rs < 0.1, "straight rms {rs}");
+        for i in gap {
+            assert!(ad[i][0].is_nan());
+        }
+    }
+
+    #[test]
+    fn adaptive_widths_follow_the_contrast_to_noise() {
+        // A clean edge needs no second pass; a noisy one a wider one.
+        assert!(adaptive_widths(500.0, 1.4, 1.5, 30.0).is_none());
+        let (w1, t1) = adaptive_widths(50.0, 1.4, 1.5, 30.0).unwrap();
+        let (w2, t2) = adaptive_widths(20.0, 1.4, 1.5, 30.0).unwrap();
+        assert!(w2 > 2.0 * w1 && t2 > 2.0 * t1, "{w1} {t1} {w2} {t2}");
+        // Capped at the given widest width.
+        assert_eq!(adaptive_widths(5.0, 1.4, 1.5, 30.0).unwrap().0, 30.0);
+        assert!(adaptive_widths(f64::NAN, 1.4, 1.5, 30.0).is_none());
+    }
 
     /// RMS and max distance of the contour's bottom points (below mid-height,
     /// outward normal pointing down by more than 60 deg from the horizontal is
