@@ -1586,8 +1586,9 @@ fn local_poly(d: &[f64], i: usize, sig: f64, degree: usize) -> Option<[f64; 3]> 
         b.swap(col, piv);
         for row in col + 1..k {
             let f = m[row][col] / m[col][col];
-            for c in col..k {
-                m[row][c] -= f * m[col][c];
+            let pivot_row = m[col];
+            for (v, &pv) in m[row].iter_mut().zip(pivot_row.iter()).take(k).skip(col) {
+                *v -= f * pv;
             }
             b[row] -= f * b[col];
         }
