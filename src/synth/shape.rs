@@ -3,8 +3,9 @@
 //! The block frame is the frame of the truth (and of the whole scene, since
 //! only the camera moves between the photos): x in mm from the before block's
 //! leftmost point along the length, y up, y = 0 at the top (glued) surface,
-//! block at y < 0. The leading edge is at min x (the counter surface moves in
-//! -x, Section 2.2).
+//! block at y < 0. The leading edge, worn stronger (Section 2.2), is at
+//! min x; the FE counter surface moves from the leading towards the trailing
+//! side, i.e. in +x here (README "Conventions").
 //!
 //! Both outlines are built from exact pieces, in counter-clockwise order:
 //! the leading fillet (circular arc of radius ~1.5 mm, tangent to the leading
