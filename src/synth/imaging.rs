@@ -333,22 +333,7 @@ pub fn render_photo(
             o[2] = col[2] * light;
         }
     };
-    let mut buf = vec![0.0f32; 3 * w * h];
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .clamp(1, 4);
-    let band = h.div_ceil(threads);
-    std::thread::scope(|sc| {
-        for (b, chunk) in buf.chunks_mut(3 * w * band).enumerate() {
-            let shade_row = &shade_row;
-            sc.spawn(move || {
-                for (i, row) in chunk.chunks_mut(3 * w).enumerate() {
-                    shade_row(b * band + i, row);
-                }
-            });
-        }
-    });
+    let mut buf = super::render::shade_rows(w, h, &shade_row);
     drop(cov);
     if let Some(psf) = &im.psf {
         apply_psf(&mut buf, w, h, psf);

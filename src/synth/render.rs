@@ -240,24 +240,7 @@ fn render_photo(
             o[2] = col[2] * light;
         }
     };
-    // Rows are independent pure functions of the scene, so they are shaded
-    // in parallel bands; the result does not depend on the thread count.
-    let mut buf = vec![0.0f32; 3 * w * h];
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .clamp(1, 4);
-    let band = h.div_ceil(threads);
-    std::thread::scope(|sc| {
-        for (b, chunk) in buf.chunks_mut(3 * w * band).enumerate() {
-            let shade_row = &shade_row;
-            sc.spawn(move || {
-                for (i, row) in chunk.chunks_mut(3 * w).enumerate() {
-                    shade_row(b * band + i, row);
-                }
-            });
-        }
-    });
+    let mut buf = shade_rows(w, h, &shade_row);
     drop(cov);
     gaussian_blur_rgb(&mut buf, w, h, spec.defocus_px);
     let mut rng = Rng::derive(spec.seed, 10 + photo);
@@ -267,4 +250,31 @@ fn render_photo(
         Some(q) => jpeg_round_trip(&img, q),
         None => Ok(img),
     }
+}
+
+/// A `w` x `h` interleaved RGB float image shaded row by row by `shade_row`
+/// (row index, row buffer of `3 w` values). Rows are independent pure
+/// functions of the scene, so they are shaded in parallel bands; the result
+/// does not depend on the thread count.
+pub(super) fn shade_rows(
+    w: usize,
+    h: usize,
+    shade_row: &(dyn Fn(usize, &mut [f32]) + Sync),
+) -> Vec<f32> {
+    let mut buf = vec![0.0f32; 3 * w * h];
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .clamp(1, 4);
+    let band = h.div_ceil(threads).max(1);
+    std::thread::scope(|sc| {
+        for (b, chunk) in buf.chunks_mut(3 * w * band).enumerate() {
+            sc.spawn(move || {
+                for (i, row) in chunk.chunks_mut(3 * w).enumerate() {
+                    shade_row(b * band + i, row);
+                }
+            });
+        }
+    });
+    buf
 }

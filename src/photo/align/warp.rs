@@ -91,22 +91,29 @@ pub fn warp_rgb(after: &RgbImage, before_to_after: &Affine2, width: u32, height:
                 let fx = (x - x0 as f64) as f32;
                 let fy = (y - y0 as f64) as f32;
                 let i = ((y0 * aw + x0) * 3) as usize;
-                let k = (aw * 3) as usize;
-                for c in 0..3 {
-                    let a = src[i + c] as f32;
-                    let b = src[i + 3 + c] as f32;
-                    let cc = src[i + k + c] as f32;
-                    let d = src[i + k + 3 + c] as f32;
-                    let top = a + fx * (b - a);
-                    let bot = cc + fx * (d - cc);
-                    o[c] = (top + fy * (bot - top) + 0.5) as u8;
-                }
+                bilinear_rgb(src, i, (aw * 3) as usize, fx, fy, o);
             }
             x += m[0][0];
             y += m[1][0];
         }
     }
     RgbImage::from_raw(width, height, out).expect("buffer size")
+}
+
+/// Bilinear sample of an interleaved RGB buffer: `i` is the index of the
+/// top-left neighbour's red byte, `stride` the row length in bytes, (fx, fy)
+/// the fractional offsets; rounds to the nearest byte into `o`.
+#[inline]
+fn bilinear_rgb(src: &[u8], i: usize, stride: usize, fx: f32, fy: f32, o: &mut [u8]) {
+    for c in 0..3 {
+        let a = src[i + c] as f32;
+        let b = src[i + 3 + c] as f32;
+        let cc = src[i + stride + c] as f32;
+        let d = src[i + stride + 3 + c] as f32;
+        let top = a + fx * (b - a);
+        let bot = cc + fx * (d - cc);
+        o[c] = (top + fy * (bot - top) + 0.5) as u8;
+    }
 }
 
 /// Warp `after` into the before frame through the composite pair map
@@ -139,15 +146,7 @@ pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -
                 let fx = (x - x0 as f64) as f32;
                 let fy = (y - y0 as f64) as f32;
                 let s = ((y0 * aw + x0) * 3) as usize;
-                for c in 0..3 {
-                    let a = src[s + c] as f32;
-                    let b = src[s + 3 + c] as f32;
-                    let cc = src[s + k + c] as f32;
-                    let d = src[s + k + 3 + c] as f32;
-                    let top = a + fx * (b - a);
-                    let bot = cc + fx * (d - cc);
-                    o[c] = (top + fy * (bot - top) + 0.5) as u8;
-                }
+                bilinear_rgb(src, s, k, fx, fy, o);
             }
         }
     }
