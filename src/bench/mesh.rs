@@ -245,6 +245,26 @@ pub fn synth_contours() -> Result<Vec<(String, Contour, f64)>> {
     Ok(v)
 }
 
+/// Contours measured from the rendered photos of the generated cases: the
+/// robust photo chain with its defaults, levelled about the detected top
+/// line and scaled by the known block length, as `treadwear contour` does
+/// (name "<case> before/after (photo)"). These carry the chain's sub-pixel
+/// noise and its closing along the top, which the truth contours do not.
+pub fn photo_contours() -> Result<Vec<(String, Contour)>> {
+    use crate::photo::{contour_from_photo, level_contour, scale_to_mm, ContourParams};
+    let mut v = Vec::new();
+    for case in crate::synth::bench_cases() {
+        let pair = crate::synth::render_pair(&case)?;
+        for (which, img) in [("before", &pair.before), ("after", &pair.after)] {
+            let out = contour_from_photo(img, &ContourParams::default())?;
+            let lev = level_contour(&out.pixel, out.top_y_px, out.top_col_px, out.top_slope);
+            let sc = scale_to_mm(&lev, case.block_length_mm, Some(out.top_y_px))?;
+            v.push((format!("{} {which} (photo)", case.name), sc.contour));
+        }
+    }
+    Ok(v)
+}
+
 /// Worst figures of one density over all benchmark contours.
 struct Worst {
     meshed: usize,
@@ -387,75 +407,87 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
     }
-    println!();
-    println!("generated photo cases, ground-truth contours (noise-free, dense)");
-    println!(
-        "  {:<22} {:>6} {:>7} {:>8} | {:>6} {:>9} | {:>6} {:>9} | {:>6} {:>9} {:>7} | {:>9}",
-        "case",
-        "points",
-        "fit ms",
-        "max dev",
-        "SJ 225",
-        "area 225",
-        "SJ 256",
-        "area 256",
-        "SJ1026",
-        "area 1026",
-        "ms 1026",
-        "bnd dev"
-    );
-    for (name, c, _exact) in synth_contours()? {
-        let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(&c, &params.smoothing));
-        let fit = fit?;
-        let mut row = Vec::new();
-        let mut t1026 = 0.0;
-        let mut bnd: f64 = 0.0;
-        for (k, &(nx, ny)) in densities.iter().enumerate() {
-            let sp = SeedParams::counts(nx, ny);
-            let reps = if nx == 54 { r } else { 1 };
-            let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
-                let seed = seed_edges(&fit.spline, &sp)?;
-                let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
-                Ok::<_, crate::Error>(m)
-            });
-            match res {
-                Ok(m) => {
-                    let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
-                    worst[k].add(&name, &m, &b);
-                    bnd = bnd.max(b.max_node_dev_mm);
-                    row.push(format!(
-                        "{:>6.3} {:>+8.4}%",
-                        m.quality.min_scaled_jacobian,
-                        100.0 * b.area_rel_error
-                    ));
-                }
-                Err(e) => {
-                    worst[k].failed += 1;
-                    row.push(format!("FAILED: {e}"))
-                }
-            }
-            if nx == 54 {
-                t1026 = t;
-                worst_1026 = worst_1026.max(t);
-                worst_cpu_1026 = worst_cpu_1026.max(tcpu);
-                best_1026 = best_1026.min(tmin);
-            }
-        }
+    let truth: Vec<(String, Contour)> = synth_contours()?
+        .into_iter()
+        .map(|(n, c, _)| (n, c))
+        .collect();
+    let photo = photo_contours()?;
+    let n_generated = truth.len() + photo.len();
+    let sections = [
+        ("generated photo cases, ground-truth contours (noise-free, dense)", truth),
+        ("generated photo cases, contours measured from the rendered photos (robust chain, Sec. 2.5.1-2.5.2)", photo),
+    ];
+    for (title, list) in sections {
+        println!();
+        println!("{title}");
         println!(
-            "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
-            name,
-            c.points.len(),
-            t_fit,
-            fit.max_dev_mm,
-            row[0],
-            row[1],
-            row[2],
-            t1026,
-            bnd
+            "  {:<22} {:>6} {:>7} {:>8} | {:>6} {:>9} | {:>6} {:>9} | {:>6} {:>9} {:>7} | {:>9}",
+            "case",
+            "points",
+            "fit ms",
+            "max dev",
+            "SJ 225",
+            "area 225",
+            "SJ 256",
+            "area 256",
+            "SJ1026",
+            "area 1026",
+            "ms 1026",
+            "bnd dev"
         );
+        for (name, c) in list {
+            let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(&c, &params.smoothing));
+            let fit = fit?;
+            let mut row = Vec::new();
+            let mut t1026 = 0.0;
+            let mut bnd: f64 = 0.0;
+            for (k, &(nx, ny)) in densities.iter().enumerate() {
+                let sp = SeedParams::counts(nx, ny);
+                let reps = if nx == 54 { r } else { 1 };
+                let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
+                    let seed = seed_edges(&fit.spline, &sp)?;
+                    let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+                    Ok::<_, crate::Error>(m)
+                });
+                match res {
+                    Ok(m) => {
+                        let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                        worst[k].add(&name, &m, &b);
+                        bnd = bnd.max(b.max_node_dev_mm);
+                        row.push(format!(
+                            "{:>6.3} {:>+8.4}%",
+                            m.quality.min_scaled_jacobian,
+                            100.0 * b.area_rel_error
+                        ));
+                    }
+                    Err(e) => {
+                        worst[k].failed += 1;
+                        row.push(format!("FAILED: {e}"))
+                    }
+                }
+                if nx == 54 {
+                    t1026 = t;
+                    worst_1026 = worst_1026.max(t);
+                    worst_cpu_1026 = worst_cpu_1026.max(tcpu);
+                    best_1026 = best_1026.min(tmin);
+                }
+            }
+            println!(
+                "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
+                name,
+                c.points.len(),
+                t_fit,
+                fit.max_dev_mm,
+                row[0],
+                row[1],
+                row[2],
+                t1026,
+                bnd
+            );
+        }
     }
     println!();
-    println!("all contours (3 analytic + 20 generated), per density:");
+    println!("all contours (3 analytic + {n_generated} generated), per density:");
     for (w, (nx, ny)) in worst.iter().zip(densities) {
         println!(
             "  {nx} x {ny}: {} valid, {} failed; min SJ {:.3}; boundary nodes <= {:.1e} mm from the spline; top nodes |y| <= {:.1e} mm; worst area error {:+.4}% ({})",

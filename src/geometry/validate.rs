@@ -31,6 +31,37 @@ impl Contour {
         segments_cross(&self.points)
     }
 
+    /// A copy with small self-intersection loops cut out, and how many were
+    /// cut. A sub-pixel edge tracer can fold back over a fraction of a pixel
+    /// where two edge estimates meet (at a rounded corner); such a loop of at
+    /// most `max_span` points between two crossing segments `i < j` is
+    /// replaced by their crossing point (points `i + 1 ..= j` go, or the
+    /// complementary run when the loop wraps over the closure). Larger
+    /// crossings are left for [`Contour::validate`] to report: they are a
+    /// wrong contour, not noise.
+    pub fn without_small_loops(&self, max_span: usize) -> (Contour, usize) {
+        let mut pts = self.deduplicated().points;
+        let mut cut = 0;
+        while pts.len() > MIN_CONTOUR_POINTS {
+            let Some((i, j, at)) = segments_cross(&pts) else {
+                break;
+            };
+            let m = pts.len();
+            if j - i <= max_span {
+                pts.splice(i + 1..=j, [at]);
+            } else if m - (j - i) <= max_span {
+                let mut v = Vec::with_capacity(j - i + 1);
+                v.push(at);
+                v.extend_from_slice(&pts[i + 1..=j]);
+                pts = v;
+            } else {
+                break;
+            }
+            cut += 1;
+        }
+        (Contour { points: pts }, cut)
+    }
+
     /// Check the contour for the spline fit: finite, at least
     /// [`MIN_CONTOUR_POINTS`] distinct points, not self-intersecting
     /// (segment indices in the error refer to the deduplicated points).
@@ -133,6 +164,31 @@ fn proper_crossing(p: [f64; 2], q: [f64; 2], r: [f64; 2], s: [f64; 2]) -> Option
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A 10 x 10 square whose corner (10, 0) is traced with a 0.05-unit
+    /// fold-back: the loop is cut at its crossing, the result validates and
+    /// its area differs from the square's by less than the loop's extent; a
+    /// large crossing (a figure eight) is not touched.
+    #[test]
+    fn small_corner_loop_is_cut_large_crossing_is_kept() {
+        let mut pts: Vec<[f64; 2]> = (0..10).map(|k| [k as f64, 0.0]).collect();
+        // overshoot past the corner, then come back across the bottom edge
+        pts.extend([[10.05, 0.02], [10.02, -0.03], [9.98, 0.05], [10.0, 1.0]]);
+        pts.extend((2..=10).map(|k| [10.0, k as f64]));
+        pts.extend((0..10).rev().map(|k| [k as f64, 10.0]));
+        pts.extend((1..10).rev().map(|k| [0.0, k as f64]));
+        let c = Contour { points: pts };
+        assert!(c.validate().is_err());
+        let (clean, cut) = c.without_small_loops(8);
+        assert!(cut >= 1, "cut {cut}");
+        clean.validate().unwrap();
+        assert!((clean.area() - 100.0).abs() < 0.05, "area {}", clean.area());
+        let eight = Contour {
+            points: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
+        };
+        let (e, n) = eight.without_small_loops(0);
+        assert_eq!((n, e.points.len()), (0, 4));
+    }
 
     #[test]
     fn figure_eight_is_found_square_is_not() {

@@ -91,8 +91,15 @@ pub fn scale_to_mm(pixel: &PixelContour, length_mm: f64, top_y_px: Option<f64>) 
         ));
     }
     let px_per_mm = span / length_mm;
+    // Sub-pixel edge points can fold back where two edge estimates meet at a
+    // rounded corner (or beside a removed particle); such loops, of at most
+    // 1/32 of the contour's points (at least 8), are cut at their crossing so
+    // the contour is a simple polygon. Larger crossings stay and are reported
+    // by the mesh stage's contour check.
+    let span_max = (pixel.points.len() / 32).max(8);
+    let (contour, _) = pixel_to_mm(pixel, px_per_mm, cmin, top).without_small_loops(span_max);
     Ok(Scaled {
-        contour: pixel_to_mm(pixel, px_per_mm, cmin, top),
+        contour,
         px_per_mm,
         top_y_px: top,
         x0_px: cmin,
