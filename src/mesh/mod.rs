@@ -22,4 +22,5 @@ pub use quality::{
 pub use stage::{boundary_fit, mesh_contour, BoundaryFit, ContourMesh, MeshParams};
 pub use structured::{
     boundary_loop, structured_mesh, structured_sets, Smoother, StructuredMesh, StructuredParams,
+    SLIDE_SWEEPS,
 };

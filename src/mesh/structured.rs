@@ -197,6 +197,10 @@ fn slide(
     moved
 }
 
+/// Sweeps during which the side nodes slide on the spline (see
+/// [`structured_mesh`]).
+pub const SLIDE_SWEEPS: usize = 80;
+
 /// Build the structured mesh (see the module doc).
 pub fn structured_mesh(
     spline: &BSpline,
@@ -274,7 +278,13 @@ pub fn structured_mesh(
                     p[id(i, j)] = v;
                 }
             }
-            if params.slide_sides {
+            // On a noisy spline the foot-point projection of a side node can
+            // cycle between neighbouring local minima, so the sweeps never
+            // meet the tolerance; the sides stop sliding after
+            // `SLIDE_SWEEPS` sweeps (converging grids finish well before:
+            // 45-57 sweeps on the benchmark contours) and the interior then
+            // converges with them fixed.
+            if params.slide_sides && it < SLIDE_SWEEPS {
                 let before: Vec<[f64; 2]> =
                     (1..ny).flat_map(|j| [p[id(0, j)], p[id(nx, j)]]).collect();
                 let l = slide(spline, &mut seed_out.leading, &seed.leading, |j| {
