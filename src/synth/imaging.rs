@@ -33,13 +33,13 @@
 //! pixel (tested), so each option's effect is its own.
 
 use super::optics::{apply_psf, Lens, Psf, Tone};
-use super::raster::coverage;
+use super::render::PhotoFrame;
 use super::rng::Rng;
 use super::scene::Scene;
 use super::sensor::{add_sensor_noise, chroma_subsample_420, demosaic_bilinear, mosaic_rggb};
 use super::shape::Bottom;
 use super::spec::{CaseSpec, FIELD_MM};
-use super::transform::{apply, mat_inv, Mat3};
+use super::transform::{apply, Mat3};
 use crate::error::{Error, Result};
 use image::RgbImage;
 use serde::{Deserialize, Serialize};
@@ -246,14 +246,16 @@ pub fn render_photo(
     lens: Option<&Lens>,
     photo: u64,
 ) -> Result<RgbImage> {
-    let [w, h] = spec.image_size();
-    let (w, h) = (w as usize, h as usize);
-    let cov = coverage(polys_px, w, h)?;
-    let inv = mat_inv(block_to_px).ok_or_else(|| Error::stage("synth camera", "singular"))?;
-    let fw = (inv[0][0].powi(2) + inv[1][0].powi(2)).sqrt();
-    let cc = [(w as f64 - 1.0) / 2.0, (h as f64 - 1.0) / 2.0];
-    let r2max = cc[0] * cc[0] + cc[1] * cc[1];
-    let field_x0 = 0.5 * spec.block_length_mm - 0.5 * FIELD_MM[0];
+    let PhotoFrame {
+        w,
+        h,
+        cov,
+        inv,
+        fw,
+        cc,
+        r2max,
+        field_x0,
+    } = PhotoFrame::new(spec, polys_px, block_to_px)?;
     let (vig, grad) = (spec.vignetting as f32, spec.gradient);
     let len = spec.block_length_mm;
     let look = im.shadow_look.unwrap_or(ShadowLook::STANDARD);

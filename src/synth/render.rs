@@ -194,15 +194,16 @@ fn render_photo(
     block_to_px: &Mat3,
     photo: u64,
 ) -> Result<RgbImage> {
-    let [w, h] = spec.image_size();
-    let (w, h) = (w as usize, h as usize);
-    let cov = coverage(polys_px, w, h)?;
-    let inv = mat_inv(block_to_px).ok_or_else(|| Error::stage("synth camera", "singular"))?;
-    // pixel size in the scene, mm (similarity: same in x and y)
-    let fw = (inv[0][0].powi(2) + inv[1][0].powi(2)).sqrt();
-    let cc = [(w as f64 - 1.0) / 2.0, (h as f64 - 1.0) / 2.0];
-    let r2max = cc[0] * cc[0] + cc[1] * cc[1];
-    let field_x0 = 0.5 * spec.block_length_mm - 0.5 * FIELD_MM[0];
+    let PhotoFrame {
+        w,
+        h,
+        cov,
+        inv,
+        fw,
+        cc,
+        r2max,
+        field_x0,
+    } = PhotoFrame::new(spec, polys_px, block_to_px)?;
     let (vig, grad) = (spec.vignetting as f32, spec.gradient);
     let len = spec.block_length_mm;
     let shade_row = |r: usize, row: &mut [f32]| {
@@ -277,4 +278,48 @@ pub(super) fn shade_rows(
         }
     });
     buf
+}
+
+/// What both imaging chains derive from the case and the camera before
+/// shading: the photo size `w` x `h`, the block's pixel coverage, the
+/// pixel -> scene map `inv`, the pixel size in the scene `fw` (mm; a
+/// similarity has the same in x and y), the image centre `cc` and its
+/// squared half diagonal `r2max` (vignetting), and the left end of the
+/// lighting gradient `field_x0` (mm).
+pub(super) struct PhotoFrame {
+    pub w: usize,
+    pub h: usize,
+    pub cov: Vec<f32>,
+    pub inv: Mat3,
+    pub fw: f64,
+    pub cc: [f64; 2],
+    pub r2max: f64,
+    pub field_x0: f64,
+}
+
+impl PhotoFrame {
+    pub(super) fn new(
+        spec: &CaseSpec,
+        polys_px: &[Vec<[f64; 2]>],
+        block_to_px: &Mat3,
+    ) -> Result<PhotoFrame> {
+        let [w, h] = spec.image_size();
+        let (w, h) = (w as usize, h as usize);
+        let cov = coverage(polys_px, w, h)?;
+        let inv = mat_inv(block_to_px).ok_or_else(|| Error::stage("synth camera", "singular"))?;
+        let fw = (inv[0][0].powi(2) + inv[1][0].powi(2)).sqrt();
+        let cc = [(w as f64 - 1.0) / 2.0, (h as f64 - 1.0) / 2.0];
+        let r2max = cc[0] * cc[0] + cc[1] * cc[1];
+        let field_x0 = 0.5 * spec.block_length_mm - 0.5 * FIELD_MM[0];
+        Ok(PhotoFrame {
+            w,
+            h,
+            cov,
+            inv,
+            fw,
+            cc,
+            r2max,
+            field_x0,
+        })
+    }
 }
