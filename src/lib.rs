@@ -22,6 +22,7 @@ pub mod material;
 pub mod mesh;
 pub mod photo;
 pub mod synth;
+pub mod wear;
 
 pub mod bench;
 pub mod cli;

@@ -1,5 +1,6 @@
 //! Solver state (committed per increment, rolled back on a cut-back) and the
-//! per-increment records the wear stage integrates (Eq. 47-49).
+//! per-increment records the wear stage integrates (Eq. 47-49,
+//! [`crate::wear::FrictionalEnergy`]).
 
 use super::contact::NodeContactState;
 use serde::Serialize;
@@ -101,32 +102,6 @@ pub struct ContactHistory {
     pub step_names: Vec<String>,
     /// Increments in time order.
     pub increments: Vec<IncrementRecord>,
-}
-
-impl ContactHistory {
-    /// Frictional energy per contact node by the trapezoidal rule (Eq. 47):
-    ///   D_i(t_{n+1}) = D_i(t_n) + ½ (|F_T,i(t_n)| + |F_T,i(t_{n+1})|) |Δg_T,i(t_{n+1})|
-    /// summed over the increments of the steps selected by `steps` (None: all).
-    /// Returns (node id, D_i) in N·mm per mm width.
-    pub fn frictional_energy(&self, steps: Option<&[usize]>) -> Vec<(usize, f64)> {
-        let Some(first) = self.increments.first() else {
-            return Vec::new();
-        };
-        let mut d: Vec<(usize, f64)> = first.nodes.iter().map(|n| (n.node, 0.0)).collect();
-        let mut prev: Vec<f64> = vec![0.0; d.len()];
-        for inc in &self.increments {
-            let take = steps.map(|s| s.contains(&inc.step)).unwrap_or(true);
-            for (k, n) in inc.nodes.iter().enumerate() {
-                if take {
-                    d[k].1 += 0.5
-                        * (prev[k].abs() + n.tangential_force_n.abs())
-                        * n.slip_increment_mm.abs();
-                }
-                prev[k] = n.tangential_force_n;
-            }
-        }
-        d
-    }
 }
 
 /// A frame for visualisation.

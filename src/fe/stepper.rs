@@ -1,0 +1,400 @@
+//! One increment from a committed state: Newton with a backtracking line
+//! search inside an augmented-Lagrangian (Uzawa) loop (Section 3.3.1).
+//!
+//! The material history and the contact state are trial values during the
+//! increment; [`Stepper::increment`] returns the converged state and its
+//! record, which the driver commits, or the reason it failed, after which
+//! the driver retries from the same committed state with a smaller Δt.
+
+use super::contact::mount;
+use super::cursor::{Predictor, StepStart};
+use super::record::{converged, Solution};
+use super::state::{IncrementRecord, State};
+use super::steps::{Step, Vertical};
+use super::system::{norm2, norm_inf, Control, Evaluation, Loads, System};
+
+/// Why an increment failed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Attempt {
+    Diverged { residual: f64, iterations: usize },
+    Inverted { element: usize, det_f: f64 },
+    Singular { iterations: usize },
+}
+
+/// A converged increment, not yet committed.
+pub(crate) struct Increment {
+    pub state: State,
+    pub record: IncrementRecord,
+    /// The largest Newton iteration count of its solves (one per augmentation).
+    pub max_solve_iterations: usize,
+}
+
+/// The current Newton iterate.
+struct Iterate {
+    u: Vec<f64>,
+    ys: f64,
+}
+
+/// Iteration counts of one increment.
+#[derive(Default)]
+struct Counts {
+    /// Newton iterations over all augmentations.
+    iterations: usize,
+    /// Augmented-Lagrangian solves.
+    augmentations: usize,
+}
+
+/// Runs increments of one step on a [`System`].
+pub(crate) struct Stepper<'s> {
+    pub system: System<'s>,
+    /// d = ±1: the counter surface moves in d·x.
+    pub direction: f64,
+    /// Print every Newton iteration to stderr (`TREADWEAR_FE_TRACE`).
+    pub trace: bool,
+}
+
+impl<'s> Stepper<'s> {
+    /// The loads at step time `tau` of `step`, relative to its start values.
+    fn loads(&self, step: &Step, start: &StepStart, tau: f64, dt: f64) -> Loads {
+        // Step motions are along the sliding direction (leading -> trailing).
+        let xs = start.xs + self.direction * step.x_shift(tau);
+        let frac = if step.duration_s > 0.0 {
+            tau / step.duration_s
+        } else {
+            1.0
+        };
+        let f_start = start.normal_force_n;
+        let control = match step.vertical {
+            Vertical::Lift { lift_mm } => Control::Position(start.ys + lift_mm * frac),
+            Vertical::ForceRamp { to_n } => Control::Force(f_start + (to_n - f_start) * frac),
+            Vertical::Force { n } => Control::Force(n),
+        };
+        let load = match control {
+            Control::Force(f) => f,
+            Control::Position(_) => f_start.max(1e-3),
+        };
+        Loads {
+            xs,
+            mu: step.mu_at(tau),
+            control,
+            load,
+            dt,
+        }
+    }
+
+    /// Starting iterate: the committed state, or (with the predictor) its
+    /// linear extrapolation from the previous converged increment, scaled by
+    /// Δt/Δt_prev capped at 2. Returns whether it was extrapolated.
+    fn predict(&self, base: &State, loads: &Loads, prev: Option<&Predictor>) -> (Iterate, bool) {
+        let mut it = Iterate {
+            u: base.u.clone(),
+            ys: match loads.control {
+                Control::Position(y) => y,
+                Control::Force(_) => base.ys,
+            },
+        };
+        let prev = prev.filter(|p| self.system.params.predictor && p.dt_s > 0.0);
+        let Some(p) = prev else {
+            return (it, false);
+        };
+        let r = (loads.dt / p.dt_s).min(2.0);
+        for (ui, pi) in it.u.iter_mut().zip(&p.u) {
+            *ui += r * (*ui - pi);
+        }
+        if let Control::Force(_) = loads.control {
+            it.ys += r * (base.ys - p.ys);
+        }
+        (it, true)
+    }
+
+    /// Warm start of the multipliers from the last converged increment; under
+    /// load control they are scaled by the change of the applied force, so
+    /// that a large load change (Step 2 unloads from the Step-1 reaction)
+    /// does not start from multipliers that pull the surface open.
+    fn warm_multipliers(&self, base: &State, loads: &Loads) -> Vec<(f64, f64)> {
+        let scale = match loads.control {
+            Control::Force(f) => {
+                let s: f64 = base.contact.iter().map(|c| c.lambda).sum();
+                if s > 0.0 && f > 0.0 {
+                    f / s
+                } else {
+                    1.0
+                }
+            }
+            Control::Position(_) => 1.0,
+        };
+        base.contact
+            .iter()
+            .map(|c| (c.lambda * scale, c.lambda_mount))
+            .collect()
+    }
+
+    /// Solve one increment of `step` from the committed state `base` to step
+    /// time `tau` (increment `dt`); Newton iterations, also of a failed
+    /// attempt, are added to `newton_total`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn increment(
+        &self,
+        base: &State,
+        step_idx: usize,
+        step: &Step,
+        start: &StepStart,
+        tau: f64,
+        dt: f64,
+        prev: Option<&Predictor>,
+        newton_total: &mut usize,
+    ) -> Result<Increment, Attempt> {
+        let sys = &self.system;
+        let loads = self.loads(step, start, tau, dt);
+        let (mut x, mut predicted) = self.predict(base, &loads, prev);
+        let mut ev = Evaluation::new(sys.topology, x.u.len(), &base.history);
+        let mut trial = ev.clone();
+        let mut lambda = self.warm_multipliers(base, &loads);
+        let mut counts = Counts::default();
+        let mut max_solve_iterations = 0;
+        let max_pen = loop {
+            counts.augmentations += 1;
+            self.assemble_start(&mut x, &mut predicted, base, &loads, &lambda, &mut ev)?;
+            let it = self
+                .newton(
+                    &mut x,
+                    &mut ev,
+                    &mut trial,
+                    base,
+                    &loads,
+                    &lambda,
+                    &mut counts,
+                )
+                .inspect_err(|_| *newton_total += counts.iterations)?;
+            max_solve_iterations = max_solve_iterations.max(it);
+            let (pen, new_lambda) = self.uzawa(&x, &lambda);
+            if pen <= sys.params.gap_tol_mm {
+                break pen;
+            }
+            if counts.augmentations >= sys.params.max_augmentations {
+                *newton_total += counts.iterations;
+                return Err(Attempt::Diverged {
+                    residual: pen,
+                    iterations: counts.iterations,
+                });
+            }
+            lambda = new_lambda;
+        };
+        *newton_total += counts.iterations;
+        let (state, record) = converged(
+            sys,
+            self.direction,
+            base,
+            Solution {
+                u: x.u,
+                ys: x.ys,
+                loads,
+                lambda: &lambda,
+                fint: &ev.fint,
+                history: ev.history,
+            },
+            step_idx,
+            counts.iterations,
+            counts.augmentations,
+            max_pen,
+        );
+        Ok(Increment {
+            state,
+            record,
+            max_solve_iterations,
+        })
+    }
+
+    /// First assembly of a Newton solve. A predictor that inverts an element
+    /// falls back to the committed state.
+    fn assemble_start(
+        &self,
+        x: &mut Iterate,
+        predicted: &mut bool,
+        base: &State,
+        loads: &Loads,
+        lambda: &[(f64, f64)],
+        ev: &mut Evaluation,
+    ) -> Result<(), Attempt> {
+        let sys = &self.system;
+        let mut r = sys.assemble(&x.u, x.ys, loads, base, lambda, ev);
+        if r.is_err() && *predicted {
+            x.u.copy_from_slice(&base.u);
+            if let Control::Force(_) = loads.control {
+                x.ys = base.ys;
+            }
+            r = sys.assemble(&x.u, x.ys, loads, base, lambda, ev);
+        }
+        *predicted = false;
+        r.map_err(|(element, det_f)| Attempt::Inverted { element, det_f })?;
+        if self.trace {
+            let res = &ev.res;
+            let imax = (0..res.len())
+                .max_by(|&a, &b| res[a].abs().partial_cmp(&res[b].abs()).unwrap())
+                .unwrap();
+            let dof = sys.topology.eq.iter().position(|e| *e == Some(imax));
+            eprintln!(
+                "  t={:.6e} dt={:.3e} it=0 |R|={:.3e} at eq {imax} dof {dof:?} mu={}",
+                base.time_s + loads.dt,
+                loads.dt,
+                norm_inf(res),
+                loads.mu
+            );
+        }
+        Ok(())
+    }
+
+    /// Newton iterations at fixed multipliers until ‖R‖_∞ is below the
+    /// tolerance; returns the number of iterations of this solve. `ev` holds
+    /// the evaluation at the iterate on entry and on return.
+    #[allow(clippy::too_many_arguments)]
+    fn newton(
+        &self,
+        x: &mut Iterate,
+        ev: &mut Evaluation,
+        trial: &mut Evaluation,
+        base: &State,
+        loads: &Loads,
+        lambda: &[(f64, f64)],
+        counts: &mut Counts,
+    ) -> Result<usize, Attempt> {
+        let sys = &self.system;
+        let mut rnorm = norm_inf(&ev.res);
+        let mut it = 0;
+        while rnorm > sys.tolerance(loads.load, &ev.fint) {
+            if it >= sys.params.max_newton {
+                return Err(Attempt::Diverged {
+                    residual: rnorm,
+                    iterations: counts.iterations,
+                });
+            }
+            it += 1;
+            counts.iterations += 1;
+            let mut du: Vec<f64> = ev.res.iter().map(|v| -v).collect();
+            if sys.topology.pattern.solve(&ev.values, &mut du).is_err() {
+                return Err(Attempt::Singular {
+                    iterations: counts.iterations,
+                });
+            }
+            let alpha = self
+                .line_search(x, &du, ev, trial, base, loads, lambda)
+                .map_err(|inverted| match inverted {
+                    Some((element, det_f)) => Attempt::Inverted { element, det_f },
+                    None => Attempt::Diverged {
+                        residual: rnorm,
+                        iterations: counts.iterations,
+                    },
+                })?;
+            let rn = norm_inf(&ev.res);
+            // Round-off floor: a correction below 1e-12 of the element size
+            // with a residual near the tolerance is converged.
+            if alpha == 1.0
+                && norm_inf(&du) < 1e-12 * sys.reference.force_scale
+                && rn < 1e3 * sys.tolerance(loads.load, &ev.fint)
+            {
+                break;
+            }
+            if !rn.is_finite() {
+                return Err(Attempt::Diverged {
+                    residual: rn,
+                    iterations: counts.iterations,
+                });
+            }
+            rnorm = rn;
+            if self.trace {
+                eprintln!(
+                    "  t={:.6e} dt={:.3e} aug={} it={it} alpha={alpha} |R|={rn:.3e} tol={:.3e} ys={:.6}",
+                    base.time_s + loads.dt,
+                    loads.dt,
+                    counts.augmentations,
+                    sys.tolerance(loads.load, &ev.fint),
+                    x.ys
+                );
+            }
+        }
+        Ok(it)
+    }
+
+    /// Backtracking line search on ‖R‖₂ along the Newton correction `du`:
+    /// the full step is taken unless it raises the residual by more than
+    /// `full_step_growth`; otherwise α is halved until the residual
+    /// decreases; if none does, the full Newton step (active-set changes may
+    /// raise the residual transiently). On acceptance the iterate and `ev`
+    /// are updated and α is returned; otherwise the last inverted element,
+    /// if any.
+    #[allow(clippy::too_many_arguments)]
+    fn line_search(
+        &self,
+        x: &mut Iterate,
+        du: &[f64],
+        ev: &mut Evaluation,
+        trial: &mut Evaluation,
+        base: &State,
+        loads: &Loads,
+        lambda: &[(f64, f64)],
+    ) -> Result<f64, Option<(usize, f64)>> {
+        let sys = &self.system;
+        let r2 = norm2(&ev.res);
+        let mut alpha = 1.0;
+        let mut last_inv = None;
+        let n_ls = sys.params.line_search;
+        for ls in 0..=n_ls + 1 {
+            let fallback = ls == n_ls + 1;
+            if fallback {
+                alpha = 1.0;
+            }
+            let mut ut = x.u.clone();
+            for (d, e) in sys.topology.eq.iter().enumerate() {
+                if let Some(q) = e {
+                    ut[d] += alpha * du[*q];
+                }
+            }
+            let yt = x.ys + alpha * du[sys.topology.eq_s];
+            match sys.assemble(&ut, yt, loads, base, lambda, trial) {
+                Ok(()) => {
+                    let r2t = norm2(&trial.res);
+                    let growth = if ls == 0 {
+                        sys.params.full_step_growth
+                    } else {
+                        1.0
+                    };
+                    if (r2t < r2 * growth || n_ls == 0 || fallback) && r2t.is_finite() {
+                        x.u = ut;
+                        x.ys = yt;
+                        std::mem::swap(ev, trial);
+                        return Ok(alpha);
+                    }
+                }
+                Err(e) => last_inv = Some(e),
+            }
+            if n_ls == 0 {
+                break;
+            }
+            alpha *= 0.5;
+        }
+        Err(last_inv)
+    }
+
+    /// Uzawa update of the multipliers at the converged iterate: returns the
+    /// largest KKT residual |Λ_new − Λ| / k (the penetration of a pressed
+    /// node, the opening of a node that still carries multiplier force) and
+    /// the updated multipliers Λ ← N (counter surface and mount face).
+    fn uzawa(&self, x: &Iterate, lambda: &[(f64, f64)]) -> (f64, Vec<(f64, f64)>) {
+        let sys = &self.system;
+        let mut pen: f64 = 0.0;
+        let mut new_lambda = lambda.to_vec();
+        for (i, c) in sys.topology.candidates.iter().enumerate() {
+            let k = sys.reference.penalty[i];
+            let y = sys.reference.nodes[c.node][1] + x.u[2 * c.node + 1];
+            let nforce = (lambda[i].0 - k * (y - x.ys)).max(0.0);
+            pen = pen.max((nforce - lambda[i].0).abs() / k);
+            new_lambda[i].0 = nforce;
+            if let Some(ym) = sys.model.mount_y {
+                let (m, _) = mount(y, ym, lambda[i].1, k);
+                pen = pen.max((m - lambda[i].1).abs() / k);
+                new_lambda[i].1 = m;
+            }
+        }
+        (pen, new_lambda)
+    }
+}
