@@ -15,7 +15,7 @@
 //! analytic pre-conditioned outline of `synth::shape` (30 x 11.245 mm, seed 1).
 
 use crate::error::{Error, Result};
-use crate::fe::{Model, Params, Solver, TestProgram};
+use crate::fe::{Model, TestProgram};
 use crate::geometry::Contour;
 use crate::material::{Viscoelastic, Yeoh};
 use crate::mesh::{mesh_contour, MeshParams, QuadMesh};
@@ -81,30 +81,8 @@ pub const END_BAND_MM: f64 = 3.0;
 pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> Result<RunFigures> {
     let mat = Viscoelastic::paper();
     let model = Model::block(mesh, &mat)?;
-    let program = TestProgram {
-        pressure_mpa: p,
-        velocity_mm_s: v,
-        area_mm: model.top_length(),
-        lift_mm: 1.0,
-        contact_dt_s: 1e-2,
-        loading_dt_s: 1.0,
-        acceleration_mm_s2: 49050.0,
-        mu_alu,
-        mu_sp,
-        aluminium_track_mm: 100.0,
-        abrasive_track_mm: 200.0,
-        mu_transition_mm: 1.0,
-    };
-    let solver = Solver::new(
-        &model,
-        Params {
-            keep_frames: false,
-            ..Params::default()
-        },
-    )?;
-    let t0 = std::time::Instant::now();
-    let sim = solver.run(&program.steps(), solver.initial_state(), &mut |_, _| {});
-    let wall_s = t0.elapsed().as_secs_f64();
+    let program = TestProgram::paper(p, v, model.top_length(), mu_alu, mu_sp);
+    let (sim, wall_s) = crate::pipeline::simulate::run_without_frames(&model, &program.steps())?;
     let t_end = sim.state.time_s;
     let t_sp = 200.0 / v;
     let last_step = sim.history.step_names.len() - 1;
@@ -115,7 +93,7 @@ pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> R
         .filter(|i| i.step == last_step && i.time_s >= t_end - 0.1 * t_sp - 1e-12)
         .map(|i| (i.effective_mu - mu_sp).abs() / mu_sp)
         .fold(0.0, f64::max);
-    let d = solver.sliding_direction();
+    let d = sim.sliding_direction;
     let (xmin, xmax) = mesh
         .nodes
         .iter()

@@ -151,6 +151,28 @@ fn spatial(f: &[[f64; 2]; 2], g: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
     s
 }
 
+/// The in-plane right Cauchy-Green tensor C = FᵀF as (C11, C22, C12), and
+/// the F-bar tensor the material sees, C̄ = α² C in-plane with C̄33 = 1
+/// (plane strain), α² = J0/J.
+#[allow(non_snake_case)]
+fn modified_cauchy_green(F: &[[f64; 2]; 2], a2: f64) -> ([f64; 3], Matrix3<f64>) {
+    let c11 = F[0][0] * F[0][0] + F[1][0] * F[1][0];
+    let c22 = F[0][1] * F[0][1] + F[1][1] * F[1][1];
+    let c12 = F[0][0] * F[0][1] + F[1][0] * F[1][1];
+    let Cb = Matrix3::new(
+        a2 * c11,
+        a2 * c12,
+        0.0,
+        a2 * c12,
+        a2 * c22,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    );
+    ([c11, c22, c12], Cb)
+}
+
 impl Quad4 {
     /// Deformation gradient (in-plane 2x2) at the element centre.
     pub fn centre_def_grad(x0: &[f64], u: &[f64]) -> [[f64; 2]; 2] {
@@ -214,21 +236,7 @@ impl Element for Quad4 {
             } else {
                 (1.0, [0.0; 8])
             };
-            // C = FᵀF (in-plane), C̄ = α² C, C̄33 = 1.
-            let c11 = F[0][0] * F[0][0] + F[1][0] * F[1][0];
-            let c22 = F[0][1] * F[0][1] + F[1][1] * F[1][1];
-            let c12 = F[0][0] * F[0][1] + F[1][0] * F[1][1];
-            let Cb = Matrix3::new(
-                a2 * c11,
-                a2 * c12,
-                0.0,
-                a2 * c12,
-                a2 * c22,
-                0.0,
-                0.0,
-                0.0,
-                1.0,
-            );
+            let ([c11, c22, c12], Cb) = modified_cauchy_green(&F, a2);
             let hn = &h_n[gp * nh..(gp + 1) * nh];
             let hnew = &mut h_new[gp * nh..(gp + 1) * nh];
             let (S, D) = material.update(&Cb, dt, hn, hnew);
@@ -376,20 +384,7 @@ pub(crate) mod tests {
                     let (gr, detj) = grad_ref(&x0, xi, eta);
                     let fm = def_grad(u, &gr);
                     let a2 = j0 / det2(&fm);
-                    let c11 = fm[0][0].powi(2) + fm[1][0].powi(2);
-                    let c22 = fm[0][1].powi(2) + fm[1][1].powi(2);
-                    let c12 = fm[0][0] * fm[0][1] + fm[1][0] * fm[1][1];
-                    let c = Matrix3::new(
-                        a2 * c11,
-                        a2 * c12,
-                        0.0,
-                        a2 * c12,
-                        a2 * c22,
-                        0.0,
-                        0.0,
-                        0.0,
-                        1.0,
-                    );
+                    let (_, c) = modified_cauchy_green(&fm, a2);
                     detj * m.energy(&c)
                 })
                 .sum::<f64>()

@@ -118,6 +118,33 @@ pub const STEP_NAMES: [&str; 5] = [
 ];
 
 impl TestProgram {
+    /// The program of Table 4 at pressure p, velocity v, loaded length A and
+    /// the two friction coefficients, with the rig of the paper: lift 1 mm in
+    /// 10⁻² s, loading in 1 s, acceleration 49 050 mm/s² (5 g), aluminium
+    /// track 100 mm, abrasive track 200 mm, μ transition over 1 mm.
+    pub fn paper(
+        pressure_mpa: f64,
+        velocity_mm_s: f64,
+        area_mm: f64,
+        mu_alu: f64,
+        mu_sp: f64,
+    ) -> Self {
+        TestProgram {
+            pressure_mpa,
+            velocity_mm_s,
+            area_mm,
+            lift_mm: 1.0,
+            contact_dt_s: 1e-2,
+            loading_dt_s: 1.0,
+            acceleration_mm_s2: 49050.0,
+            mu_alu,
+            mu_sp,
+            aluminium_track_mm: 100.0,
+            abrasive_track_mm: 200.0,
+            mu_transition_mm: 1.0,
+        }
+    }
+
     /// The five steps of Table 4. Speeds and the acceleration are positive:
     /// the counter surface moves along the sliding direction (leading ->
     /// trailing; d·x with the d of the mesh, Table 4's −x for the paper's
@@ -130,6 +157,17 @@ impl TestProgram {
         let f = self.pressure_mpa * self.area_mm;
         let t_ramp = v / a;
         let l_alu = (self.aluminium_track_mm - v * v / (2.0 * a)).max(0.0);
+        // Steps 3-5 hold the normal force F = p·A and move the surface.
+        let under_load = |name: usize, duration_s: f64, v0_mm_s: f64, a_mm_s2: f64| Step {
+            name: STEP_NAMES[name].into(),
+            duration_s,
+            vertical: Vertical::Force { n: f },
+            v0_mm_s,
+            a_mm_s2,
+            mu: (0.0, 0.0),
+            mu_ramp_s: 0.0,
+            first_increment: 0.1,
+        };
         let mut s = vec![
             Step {
                 name: STEP_NAMES[0].into(),
@@ -144,47 +182,27 @@ impl TestProgram {
                 first_increment: 0.25,
             },
             Step {
-                name: STEP_NAMES[1].into(),
-                duration_s: self.loading_dt_s,
                 vertical: Vertical::ForceRamp { to_n: f },
-                v0_mm_s: 0.0,
-                a_mm_s2: 0.0,
-                mu: (0.0, 0.0),
-                mu_ramp_s: 0.0,
-                first_increment: 0.1,
+                ..under_load(1, self.loading_dt_s, 0.0, 0.0)
             },
             Step {
-                name: STEP_NAMES[2].into(),
-                duration_s: t_ramp,
-                vertical: Vertical::Force { n: f },
-                v0_mm_s: 0.0,
-                a_mm_s2: a,
                 mu: (0.0, self.mu_alu),
                 mu_ramp_s: t_ramp,
-                first_increment: 0.1,
+                ..under_load(2, t_ramp, 0.0, a)
             },
         ];
         if l_alu > 0.0 {
             s.push(Step {
-                name: STEP_NAMES[3].into(),
-                duration_s: l_alu / v,
-                vertical: Vertical::Force { n: f },
-                v0_mm_s: v,
-                a_mm_s2: 0.0,
                 mu: (self.mu_alu, self.mu_alu),
-                mu_ramp_s: 0.0,
                 first_increment: 0.05,
+                ..under_load(3, l_alu / v, v, 0.0)
             });
         }
         s.push(Step {
-            name: STEP_NAMES[4].into(),
-            duration_s: self.abrasive_track_mm / v,
-            vertical: Vertical::Force { n: f },
-            v0_mm_s: v,
-            a_mm_s2: 0.0,
             mu: (self.mu_alu, self.mu_sp),
             mu_ramp_s: self.mu_transition_mm.max(0.0) / v,
             first_increment: 0.002,
+            ..under_load(4, self.abrasive_track_mm / v, v, 0.0)
         });
         s
     }
@@ -196,20 +214,7 @@ mod tests {
 
     #[test]
     fn table4_durations_and_track_lengths() {
-        let p = TestProgram {
-            pressure_mpa: 1.2,
-            velocity_mm_s: 100.0,
-            area_mm: 30.0,
-            lift_mm: 1.0,
-            contact_dt_s: 1e-2,
-            loading_dt_s: 1.0,
-            acceleration_mm_s2: 49050.0,
-            mu_alu: 0.35,
-            mu_sp: 1.0,
-            aluminium_track_mm: 100.0,
-            abrasive_track_mm: 200.0,
-            mu_transition_mm: 1.0,
-        };
+        let p = TestProgram::paper(1.2, 100.0, 30.0, 0.35, 1.0);
         let s = p.steps();
         assert_eq!(s.len(), 5);
         // ramp + aluminium = L_alu, sand paper = L_sp

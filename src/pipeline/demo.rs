@@ -8,6 +8,7 @@
 //! stage images and figures.
 
 use crate::error::{Error, Result};
+use crate::fe::RunStatus;
 use crate::geometry::orient::LeadingOption;
 use crate::io::OutDir;
 use crate::mesh::MeshParams;
@@ -97,7 +98,7 @@ pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
         leading: LeadingOption::Auto,
     })?;
     walls.push(("simulate".to_string(), t.elapsed().as_secs_f64()));
-    if simulation.status != "completed" {
+    if simulation.status != RunStatus::Completed {
         return Err(Error::stage(
             "demo: simulate",
             simulation.error.clone().unwrap_or_else(|| "failed".into()),

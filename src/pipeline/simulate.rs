@@ -8,7 +8,8 @@
 use crate::config::Campaign;
 use crate::error::{Error, Result};
 use crate::fe::{
-    output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
+    output, FrictionLaw, Model, Params, RunStatus, Simulation, Solver, Step, StepSummary,
+    TestProgram, STEP_NAMES,
 };
 use crate::geometry::orient::{detect, LeadingOption, OrientParams, Side};
 use crate::geometry::Contour;
@@ -52,7 +53,7 @@ pub struct SimulateRequest {
 #[derive(Debug, Clone, Serialize)]
 pub struct SimulateResult {
     /// "completed" or "failed".
-    pub status: String,
+    pub status: RunStatus,
     /// The error, if failed.
     pub error: Option<String>,
     /// Mesh source.
@@ -298,12 +299,7 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
     let wall = t0.elapsed().as_secs_f64();
     let result = SimulateResult {
-        status: if sim.failure.is_some() {
-            "failed"
-        } else {
-            "completed"
-        }
-        .into(),
+        status: sim.status(),
         error: sim.failure.as_ref().map(|e| e.to_string()),
         mesh: req.mesh_source.clone(),
         elements: req.mesh.elements.len(),
@@ -406,20 +402,7 @@ pub fn fe_compression(
     p: f64,
 ) -> Result<(Simulation, f64)> {
     let model = Model::block(mesh, yeoh)?;
-    let program = TestProgram {
-        pressure_mpa: p,
-        velocity_mm_s: 100.0,
-        area_mm: model.top_length(),
-        lift_mm: 1.0,
-        contact_dt_s: 1e-2,
-        loading_dt_s: 1.0,
-        acceleration_mm_s2: 49050.0,
-        mu_alu: 0.0,
-        mu_sp: 0.0,
-        aluminium_track_mm: 100.0,
-        abrasive_track_mm: 200.0,
-        mu_transition_mm: 1.0,
-    };
+    let program = TestProgram::paper(p, 100.0, model.top_length(), 0.0, 0.0);
     let mut steps = program.steps();
     steps.truncate(2);
     // The material is rate independent: the lift starts with a quarter, the
@@ -427,20 +410,27 @@ pub fn fe_compression(
     // (a single increment fails and is cut back to a half anyway).
     steps[0].first_increment = 0.25;
     steps[1].first_increment = 0.5;
+    let (sim, wall) = run_without_frames(&model, &steps)?;
+    if let Some(e) = &sim.failure {
+        return Err(e.clone().into());
+    }
+    Ok((sim, wall))
+}
+
+/// Run `steps` on `model` from its initial state with the default solver
+/// parameters and no frames; returns the simulation and the wall time of
+/// the run (s, without the set-up of the solver).
+pub fn run_without_frames(model: &Model, steps: &[Step]) -> Result<(Simulation, f64)> {
     let solver = Solver::new(
-        &model,
+        model,
         Params {
             keep_frames: false,
             ..Params::default()
         },
     )?;
     let t0 = std::time::Instant::now();
-    let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
-    let wall = t0.elapsed().as_secs_f64();
-    if let Some(e) = &sim.failure {
-        return Err(e.clone().into());
-    }
-    Ok((sim, wall))
+    let sim = solver.run(steps, solver.initial_state(), &mut |_, _| {});
+    Ok((sim, t0.elapsed().as_secs_f64()))
 }
 
 /// Run treadwear and CalculiX on the frictionless compression of the glued
