@@ -3,8 +3,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use treadwear::config::MaterialFile;
 use treadwear::identify::master_curve;
-use treadwear::material::{MaterialFile, Prony, PAPER_C10, PAPER_NU};
+use treadwear::material::{Prony, PAPER_C10, PAPER_NU};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_treadwear"))

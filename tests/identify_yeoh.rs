@@ -13,9 +13,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
+use treadwear::config::MaterialFile;
 use treadwear::identify::yeoh::{nominal_stress, system};
 use treadwear::identify::{fit_yeoh, Mode, TestPoint, YeohFitParams};
-use treadwear::material::{MaterialFile, Yeoh};
+use treadwear::material::Yeoh;
 use treadwear::pipeline::fit::{fit_yeoh_file, read_test_points};
 
 /// Treloar (1944), Trans. Faraday Soc. 40, 59, as in `data/treloar-1944.csv`

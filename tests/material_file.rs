@@ -2,7 +2,8 @@
 
 use nalgebra::Matrix3;
 use std::path::Path;
-use treadwear::material::{Material, MaterialFile, Prony, Viscoelastic, Yeoh, YeohParams};
+use treadwear::config::{MaterialFile, YeohParams};
+use treadwear::material::{Material, Prony, Viscoelastic, Yeoh};
 
 fn parse(text: &str) -> Result<MaterialFile, String> {
     MaterialFile::parse(text, Path::new("m.toml")).map_err(|e| e.to_string())

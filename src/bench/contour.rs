@@ -249,11 +249,8 @@ fn load_cases(
     let mut out = Vec::new();
     for p in names {
         let tj = p.join("truth.json");
-        let truth: Truth =
-            serde_json::from_str(&crate::io::read_text(&tj)?).map_err(|e| Error::Config {
-                file: tj.clone(),
-                reason: e.to_string(),
-            })?;
+        let truth: Truth = serde_json::from_str(&crate::io::read_text(&tj)?)
+            .map_err(|e| Error::config(&tj, e.to_string()))?;
         let before = crate::pipeline::contour::read_photo(&p.join("before.png"))?;
         let after = crate::pipeline::contour::read_photo(&p.join("after.png"))?;
         let name = p

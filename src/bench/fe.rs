@@ -15,7 +15,7 @@
 //! analytic pre-conditioned outline of `synth::shape` (30 x 11.245 mm, seed 1).
 
 use crate::error::{Error, Result};
-use crate::fe::{Model, Params, Solver, TestProgram};
+use crate::fe::{Model, Params, Solver};
 use crate::geometry::Contour;
 use crate::material::{Viscoelastic, Yeoh};
 use crate::mesh::{mesh_contour, MeshParams, QuadMesh};
@@ -81,20 +81,12 @@ pub const END_BAND_MM: f64 = 3.0;
 pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> Result<RunFigures> {
     let mat = Viscoelastic::paper();
     let model = Model::block(mesh, &mat)?;
-    let program = TestProgram {
-        pressure_mpa: p,
-        velocity_mm_s: v,
-        area_mm: model.top_length(),
-        lift_mm: 1.0,
-        contact_dt_s: 1e-2,
-        loading_dt_s: 1.0,
-        acceleration_mm_s2: 49050.0,
-        mu_alu,
-        mu_sp,
-        aluminium_track_mm: 100.0,
-        abrasive_track_mm: 200.0,
-        mu_transition_mm: 1.0,
+    let rig = crate::config::Rig {
+        mu_aluminium: mu_alu,
+        ..crate::config::defaults::RIG
     };
+    let mut program = crate::config::defaults::program(&rig, p, v, mu_sp);
+    program.area_mm = model.top_length();
     let solver = Solver::new(
         &model,
         Params {
@@ -171,8 +163,9 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let mu_alu = campaign
         .as_ref()
-        .map(|c| c.rig.mu_aluminium)
-        .unwrap_or(0.35);
+        .map_or(crate::config::defaults::RIG.mu_aluminium, |c| {
+            c.rig.mu_aluminium
+        });
     println!(
         "treadwear bench fe (μ_sp from {}; release build, one thread)",
         if campaign.is_some() {

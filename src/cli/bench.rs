@@ -2,13 +2,6 @@
 
 use crate::error::Result;
 
-/// Arguments of `treadwear bench`.
-#[derive(Debug, clap::Args)]
-pub struct Args {
-    #[command(subcommand)]
-    pub what: What,
-}
-
 /// Which benchmark.
 #[derive(Debug, clap::Subcommand)]
 pub enum What {
@@ -25,8 +18,8 @@ pub enum What {
 }
 
 /// Run `treadwear bench`.
-pub fn run(args: &Args) -> Result<()> {
-    match &args.what {
+pub fn run(what: &What) -> Result<()> {
+    match what {
         What::Contour(a) => crate::bench::contour::run(a),
         What::Photos(a) => crate::bench::photos::run(a),
         What::Mesh(a) => crate::bench::mesh::run(a),

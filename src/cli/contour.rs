@@ -24,15 +24,17 @@ pub struct Args {
     /// Row (px) of the block's top (glued) surface; detected if left out.
     #[arg(long, allow_hyphen_values = true)]
     pub top_y: Option<f64>,
-    /// Chain: robust (default) or paper.
-    #[arg(long, value_enum, default_value = "robust")]
-    pub method: MethodArg,
+    /// Chain: robust or paper (default: `[photo] method` of --params, else robust).
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// A point inside the block, `COL,ROW` in px; found automatically if left out.
     #[arg(long, value_parser = parse_seed, allow_hyphen_values = true)]
     pub seed_px: Option<[f64; 2]>,
     /// Output folder: contour.csv, contour.json and the stage images.
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub params: super::ParamsArg,
 }
 
 fn parse_seed(s: &str) -> std::result::Result<[f64; 2], String> {
@@ -51,16 +53,19 @@ fn parse_seed(s: &str) -> std::result::Result<[f64; 2], String> {
 
 /// Run `treadwear contour`.
 pub fn run(args: &Args) -> Result<()> {
-    let params = ContourParams {
-        method: match args.method {
-            MethodArg::Robust => Method::Robust,
-            MethodArg::Paper => Method::Paper,
-        },
+    let mut params = ContourParams {
         seed_px: args.seed_px,
         top_y_px: args.top_y,
         debug_images: true,
         ..ContourParams::default()
     };
+    args.params.read()?.photo.apply(&mut params);
+    if let Some(m) = args.method {
+        params.method = match m {
+            MethodArg::Robust => Method::Robust,
+            MethodArg::Paper => Method::Paper,
+        };
+    }
     if let Some(t) = args.top_y {
         if !t.is_finite() {
             return Err(Error::Argument {

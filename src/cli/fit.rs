@@ -1,17 +1,10 @@
 //! `treadwear fit yeoh|prony`: parameter identification (Section 2.3.1-2.3.2).
 
+use crate::config::MaterialFile;
 use crate::error::{Error, Result};
 use crate::identify::{Mode, PronyFitParams};
-use crate::material::MaterialFile;
 use crate::pipeline::fit::{fit_prony_file, fit_yeoh_file};
 use std::path::PathBuf;
-
-/// Arguments of `treadwear fit`.
-#[derive(Debug, clap::Args)]
-pub struct Args {
-    #[command(subcommand)]
-    pub what: What,
-}
 
 /// What to identify.
 #[derive(Debug, clap::Subcommand)]
@@ -68,8 +61,8 @@ pub struct PronyArgs {
 }
 
 /// Run `treadwear fit`.
-pub fn run(args: &Args) -> Result<()> {
-    match &args.what {
+pub fn run(what: &What) -> Result<()> {
+    match what {
         What::Yeoh(a) => run_yeoh(a),
         What::Prony(a) => run_prony(a),
     }

@@ -15,12 +15,14 @@ pub struct Args {
     /// Mesh an unworn rectangular block LENGTHxHEIGHT in mm instead (e.g. 30x11.245).
     #[arg(long, value_name = "LxH", conflicts_with = "contour")]
     pub block: Option<String>,
-    /// Elements along the contact surface and the top (d = l/nx; paper: 25).
-    #[arg(long, default_value_t = 25)]
-    pub nx: usize,
-    /// Elements along each side (paper: 9 for the unworn block).
-    #[arg(long, default_value_t = 9)]
-    pub ny: usize,
+    /// Elements along the contact surface and the top (d = l/nx; default:
+    /// `[mesh] nx` of --params, else the paper's 25).
+    #[arg(long)]
+    pub nx: Option<usize>,
+    /// Elements along each side (default: `[mesh] ny` of --params, else the
+    /// paper's 9 for the unworn block).
+    #[arg(long)]
+    pub ny: Option<usize>,
     /// Extrude to 3D hexahedra over this width in mm (paper: 20).
     #[arg(long, value_name = "WIDTH_MM")]
     pub extrude: Option<f64>,
@@ -31,9 +33,10 @@ pub struct Args {
     /// (default: number of points x estimated noise variance).
     #[arg(long, value_name = "S")]
     pub smoothing: Option<f64>,
-    /// Smallest acceptable element scaled Jacobian (0..1).
-    #[arg(long, default_value_t = 0.2)]
-    pub min_scaled_jacobian: f64,
+    /// Smallest acceptable element scaled Jacobian (0..1; default:
+    /// `[mesh] min_scaled_jacobian` of --params, else 0.2).
+    #[arg(long)]
+    pub min_scaled_jacobian: Option<f64>,
     /// Leading edge (the side the counter surface reaches first; node set
     /// `leading`): auto = the more worn end of the contour (min-x when the
     /// contour is not clearly asymmetric), or min-x / max-x.
@@ -42,6 +45,8 @@ pub struct Args {
     /// Output folder: mesh.vtu, mesh.inp, mesh.msh, mesh.json.
     #[arg(long, default_value = "out/mesh")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub params: super::ParamsArg,
 }
 
 /// Parse `--leading auto|min-x|max-x`.
@@ -65,17 +70,23 @@ fn parse_block(s: &str) -> Result<[f64; 2]> {
 pub fn run(args: &Args) -> Result<()> {
     let block = args.block.as_deref().map(parse_block).transpose()?;
     let mut params = MeshParams::default();
-    params.seed.nx = args.nx;
-    params.seed.ny = args.ny;
-    params.smoothing.smoothing = args.smoothing;
-    if !(args.min_scaled_jacobian > 0.0 && args.min_scaled_jacobian <= 1.0) {
-        return Err(Error::Argument {
-            name: "--min-scaled-jacobian".into(),
-            value: args.min_scaled_jacobian.to_string(),
-            reason: "must be in (0, 1]".into(),
-        });
+    args.params.read()?.mesh.apply(&mut params);
+    let cli = crate::config::MeshTable {
+        nx: args.nx,
+        ny: args.ny,
+        smoothing_mm2: args.smoothing,
+        min_scaled_jacobian: args.min_scaled_jacobian,
+    };
+    if let Some(j) = args.min_scaled_jacobian {
+        if !(j > 0.0 && j <= 1.0) {
+            return Err(Error::Argument {
+                name: "--min-scaled-jacobian".into(),
+                value: j.to_string(),
+                reason: "must be in (0, 1]".into(),
+            });
+        }
     }
-    params.structured.quality.min_scaled_jacobian = args.min_scaled_jacobian;
+    cli.apply(&mut params);
     let extrude = args.extrude.map(|w| {
         let nz = args.nz.unwrap_or_else(|| (w.round() as usize).max(1));
         (w, nz)

@@ -1,6 +1,7 @@
 //! Command-line interface (clap). Parses, calls the pipeline, maps errors to
 //! exit codes; no numerics here.
 
+use crate::error::Error;
 use clap::{Parser, Subcommand};
 
 mod bench;
@@ -36,11 +37,40 @@ pub enum Command {
     /// Contour -> structured quad (or hex) mesh, exported for ParaView/Abaqus/Gmsh.
     Mesh(mesh::Args),
     /// Parameter identification (Yeoh, Prony series).
-    Fit(fit::Args),
+    Fit(Choice<fit::What>),
     /// Finite element simulation of the five test steps.
     Simulate(simulate::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
-    Bench(bench::Args),
+    Bench(Choice<bench::What>),
+}
+
+/// Arguments of a command that only chooses one of its subcommands
+/// (`fit <what>`, `bench <what>`).
+#[derive(Debug, clap::Args)]
+pub struct Choice<W: Subcommand> {
+    #[command(subcommand)]
+    pub what: W,
+}
+
+/// `--params FILE.toml`, shared by the commands that run a stage.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ParamsArg {
+    /// Stage parameters file (TOML) with optional tables [photo], [mesh],
+    /// [solver] and [wear], every key optional; unknown tables and keys are
+    /// errors. Command-line flags override the file. The keys are listed in
+    /// the documentation of `treadwear::config::StageParams`.
+    #[arg(long = "params", value_name = "FILE.toml")]
+    pub file: Option<std::path::PathBuf>,
+}
+
+impl ParamsArg {
+    /// The parameters of the file, or all defaults without one.
+    pub fn read(&self) -> crate::error::Result<crate::config::StageParams> {
+        match &self.file {
+            Some(p) => crate::config::StageParams::read(p),
+            None => Ok(Default::default()),
+        }
+    }
 }
 
 /// Run the CLI; returns the process exit code.
@@ -53,15 +83,40 @@ pub fn main() -> i32 {
         Command::Align(a) => photos::run_align(a),
         Command::Photos(a) => photos::run(a),
         Command::Mesh(a) => mesh::run(a),
-        Command::Fit(a) => fit::run(a),
+        Command::Fit(a) => fit::run(&a.what),
         Command::Simulate(a) => simulate::run(a),
-        Command::Bench(a) => bench::run(a),
+        Command::Bench(a) => bench::run(&a.what),
     };
     match result {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e}");
-            e.exit_code()
+            exit_code(&e)
         }
+    }
+}
+
+/// Exit code of a failure, decided here only: 2 for every problem with the
+/// input (a bad file, a bad value, a photo without a block, a diverging
+/// solver, an output folder that cannot be written), 3 when an output cannot
+/// be encoded (a defect of the program, not of the input).
+pub fn exit_code(e: &Error) -> i32 {
+    match e.root() {
+        Error::Encode { .. } => 3,
+        Error::Io { .. }
+        | Error::Config(_)
+        | Error::Image { .. }
+        | Error::Argument { .. }
+        | Error::Photo(_)
+        | Error::Align(_)
+        | Error::PhotoWear(_)
+        | Error::Geometry(_)
+        | Error::Mesh(_)
+        | Error::Fe(_)
+        | Error::Material(_)
+        | Error::Friction(_)
+        | Error::Identify(_)
+        | Error::Context { .. }
+        | Error::Stage { .. } => 2,
     }
 }

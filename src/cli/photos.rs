@@ -45,11 +45,14 @@ pub struct AlignOpts {
     /// Lens distortion model of the camera.
     #[arg(long, value_enum, default_value = "radial")]
     pub lens: LensArg,
+    #[command(flatten)]
+    pub params: super::ParamsArg,
 }
 
 impl AlignOpts {
-    fn params(&self) -> CommandParams {
+    fn params(&self) -> Result<CommandParams> {
         let mut p = CommandParams::default();
+        self.params.read()?.photo.apply(&mut p.contour);
         p.align.backend = match self.backend {
             BackendArg::Native => Backend::Native,
             BackendArg::Opencv => Backend::OpenCv,
@@ -62,7 +65,7 @@ impl AlignOpts {
             LensArg::None => LensMode::None,
             LensArg::Radial => LensMode::Radial,
         };
-        p
+        Ok(p)
     }
 }
 
@@ -95,7 +98,7 @@ pub struct AlignArgs {
 
 /// Run `treadwear photos`.
 pub fn run(args: &Args) -> Result<()> {
-    let (j, _) = photos_command(&args.testdir, &args.out, &args.opts.params())?;
+    let (j, _) = photos_command(&args.testdir, &args.out, &args.opts.params()?)?;
     println!(
         "photo-derived mass loss {:.2} mg (worn area {:.4} mm^2 x {} mm x {} g/mm^3)",
         j.mass_loss_mg, j.area_mm2, j.width_mm, j.density_g_per_mm3
@@ -120,7 +123,7 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// Run `treadwear align`.
 pub fn run_align(args: &AlignArgs) -> Result<()> {
-    let a = align_command(&args.before, &args.after, &args.out, &args.opts.params())?;
+    let a = align_command(&args.before, &args.after, &args.out, &args.opts.params()?)?;
     println!(
         "alignment ({}): scale {:.5}, rotation {:.3} deg, shift ({:.2}, {:.2}) px, {} inliers of {} matches, residual {:.3} px",
         a.backend, a.scale, a.rotation_deg, a.tx_px, a.ty_px, a.inliers, a.matches, a.residual_px

@@ -1,7 +1,7 @@
 //! `treadwear simulate`: the five steps of Table 4 for one (p, v) condition.
 
 use crate::error::{Error, Result};
-use crate::fe::FrictionLaw;
+use crate::fe::{FrictionLaw, Params};
 use crate::geometry::orient::LeadingOption;
 use crate::mesh::QuadMesh;
 use crate::pipeline::simulate::{simulate, SimulateRequest};
@@ -40,9 +40,10 @@ pub struct Args {
     /// Steps to run, comma-separated (stops after the last one listed).
     #[arg(long, value_delimiter = ',')]
     pub steps: Option<Vec<String>>,
-    /// Friction regularisation: bilinear:G_CRIT_MM (Eq. 45) or tanh:EPS_MM_S (Eq. 46).
-    #[arg(long, default_value = "bilinear:0.05")]
-    pub friction: String,
+    /// Friction regularisation: bilinear:G_CRIT_MM (Eq. 45) or tanh:EPS_MM_S
+    /// (Eq. 46) (default: `[solver] friction` of --params, else bilinear:0.05).
+    #[arg(long)]
+    pub friction: Option<String>,
     /// Leading edge (the side the counter surface reaches first): auto = the
     /// mesh's node set `leading` (with --block: min x), or min-x / max-x to
     /// put it there. The counter surface moves from leading to trailing.
@@ -54,6 +55,8 @@ pub struct Args {
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub params: super::ParamsArg,
 }
 
 /// Parse `LxH`.
@@ -73,27 +76,25 @@ pub fn parse_block(s: &str) -> Result<(f64, f64)> {
     }
 }
 
-/// Parse the friction law option.
+/// Parse the friction law option (see [`crate::config::parse_friction`]).
 pub fn parse_friction(s: &str) -> Result<FrictionLaw> {
-    let bad = |r: &str| Error::Argument {
+    crate::config::parse_friction(s).map_err(|reason| Error::Argument {
         name: "--friction".into(),
         value: s.into(),
-        reason: r.into(),
-    };
-    let (k, v) = s
-        .split_once(':')
-        .ok_or_else(|| bad("expected bilinear:G_CRIT_MM or tanh:EPS_MM_S"))?;
-    let x: f64 = v
-        .parse()
-        .map_err(|_| bad("the parameter is not a number"))?;
-    if !(x > 0.0 && x.is_finite()) {
-        return Err(bad("the parameter must be positive"));
+        reason,
+    })
+}
+
+/// The solver's parameters: defaults, then `[solver]` of --params, then
+/// the command line.
+fn solver_params(args: &Args) -> Result<Params> {
+    let mut p = Params::default();
+    args.params.read()?.solver.apply(&mut p);
+    if let Some(f) = &args.friction {
+        p.friction = parse_friction(f)?;
     }
-    match k {
-        "bilinear" => Ok(FrictionLaw::Bilinear { g_crit_mm: x }),
-        "tanh" => Ok(FrictionLaw::Tanh { eps_mm_s: x }),
-        _ => Err(bad("expected bilinear:G_CRIT_MM or tanh:EPS_MM_S")),
-    }
+    p.keep_frames = !args.no_frames;
+    Ok(p)
 }
 
 /// Read the mesh given by --mesh or --block.
@@ -141,7 +142,7 @@ pub fn run(args: &Args) -> Result<()> {
         steps: args.steps.clone(),
         out: args.out.clone(),
         frames: !args.no_frames,
-        friction: parse_friction(&args.friction)?,
+        solver: solver_params(args)?,
         leading: args.leading,
     };
     let r = simulate(&req)?;

@@ -96,12 +96,6 @@ pub enum PhotoWearError {
     Param { name: &'static str, value: f64 },
 }
 
-impl From<PhotoWearError> for crate::Error {
-    fn from(e: PhotoWearError) -> Self {
-        crate::Error::stage("photo wear", e)
-    }
-}
-
 /// The part of a closed polygon below `y_cut` (Sutherland-Hodgman against
 /// the half-plane `y <= y_cut`). Its shoelace area is exact even where the
 /// result has zero-width bridges along the cut line.

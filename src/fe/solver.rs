@@ -59,12 +59,6 @@ pub enum FeError {
     },
 }
 
-impl From<FeError> for crate::Error {
-    fn from(e: FeError) -> Self {
-        crate::Error::stage("fe", e)
-    }
-}
-
 /// Solver parameters (defaults as documented; the paper gives none).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Params {

@@ -25,9 +25,3 @@ pub enum GeometryError {
     #[error("cannot find the four block corners on the contour: {reason}")]
     Corners { reason: String },
 }
-
-impl From<GeometryError> for crate::Error {
-    fn from(e: GeometryError) -> Self {
-        crate::Error::stage("contour geometry", e)
-    }
-}

@@ -18,12 +18,3 @@ impl IdentifyError {
         }
     }
 }
-
-impl From<IdentifyError> for crate::Error {
-    fn from(e: IdentifyError) -> Self {
-        crate::Error::Stage {
-            context: e.what,
-            reason: e.reason,
-        }
-    }
-}

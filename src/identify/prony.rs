@@ -182,18 +182,25 @@ pub fn eq38_error(prony: &Prony, e0: f64, data: &[MasterPoint]) -> f64 {
 fn error_moduli(moduli: &[f64], tau: &[f64], data: &[MasterPoint]) -> f64 {
     let mut sum = 0.0;
     for p in data {
-        let w = 2.0 * PI * p.frequency_hz;
-        let mut e1 = moduli[0];
-        let mut e2 = 0.0;
-        for (&ek, &t) in moduli[1..].iter().zip(tau) {
-            let wt = w * t;
-            let d = 1.0 + wt * wt;
-            e1 += ek * wt * wt / d;
-            e2 += ek * wt / d;
-        }
+        let (e1, e2) = series_moduli(moduli, tau, 2.0 * PI * p.frequency_hz);
         sum += (e1 / p.storage - 1.0).powi(2) + (e2 / p.loss - 1.0).powi(2);
     }
     (sum / data.len() as f64).sqrt()
+}
+
+/// Storage and loss moduli of the series `[E∞, E_1..E_n]`, `τ_k` at the
+/// angular frequency ω (Eq. 7-8):
+///   E'(ω) = E∞ + Σ E_k ω²τ_k² / (1 + ω²τ_k²),   E''(ω) = Σ E_k ωτ_k / (1 + ω²τ_k²).
+fn series_moduli(moduli: &[f64], tau: &[f64], w: f64) -> (f64, f64) {
+    let mut e1 = moduli[0];
+    let mut e2 = 0.0;
+    for (&ek, &t) in moduli[1..].iter().zip(tau) {
+        let wt = w * t;
+        let d = 1.0 + wt * wt;
+        e1 += ek * wt * wt / d;
+        e2 += ek * wt / d;
+    }
+    (e1, e2)
 }
 
 /// Relative residuals `E'_i/E'_exp,i - 1`, `E''_i/E''_exp,i - 1` of Eq. 38.
@@ -201,15 +208,7 @@ fn relative_residuals(moduli: &[f64], tau: &[f64], data: &[MasterPoint]) -> DVec
     let m = data.len();
     let mut r = DVector::zeros(2 * m);
     for (i, p) in data.iter().enumerate() {
-        let w = 2.0 * PI * p.frequency_hz;
-        let mut e1 = moduli[0];
-        let mut e2 = 0.0;
-        for (&ek, &t) in moduli[1..].iter().zip(tau) {
-            let wt = w * t;
-            let d = 1.0 + wt * wt;
-            e1 += ek * wt * wt / d;
-            e2 += ek * wt / d;
-        }
+        let (e1, e2) = series_moduli(moduli, tau, 2.0 * PI * p.frequency_hz);
         r[i] = e1 / p.storage - 1.0;
         r[m + i] = e2 / p.loss - 1.0;
     }
@@ -433,8 +432,12 @@ fn finalize(
     })
 }
 
-/// Fit a Prony series to a master curve (Eq. 33-39, steps in the module doc).
-pub fn fit_prony(data: &[MasterPoint], params: &PronyFitParams) -> Result<PronyFit, IdentifyError> {
+/// The checks of [`fit_prony`] on its inputs; returns the normalised
+/// weights `(w', w'')` and the long-term target `4 C10 (1 + ν)` of Eq. 39.
+fn check_inputs(
+    data: &[MasterPoint],
+    params: &PronyFitParams,
+) -> Result<(f64, f64, f64), IdentifyError> {
     let what = "Prony fit";
     let n = params.branches;
     if n == 0 {
@@ -477,6 +480,83 @@ pub fn fit_prony(data: &[MasterPoint], params: &PronyFitParams) -> Result<PronyF
             format!("C10 = {} must be > 0", params.c10),
         ));
     }
+    Ok((ws, wl, e_target))
+}
+
+/// Step 4 of [`fit_prony`]: Levenberg-Marquardt on `u = ln τ_k` (each
+/// clamped to `[lo, hi]`) with a forward-difference Jacobian of `residuals`,
+/// for at most `iterations` steps; `u` is left at the best point found.
+fn adapt_tau(
+    u: &mut Vec<f64>,
+    residuals: &dyn Fn(&[f64]) -> Option<DVector<f64>>,
+    lo: f64,
+    hi: f64,
+    iterations: usize,
+) {
+    let n = u.len();
+    let mut r = residuals(u);
+    let mut lambda = 1e-2;
+    for _ in 0..iterations {
+        let Some(r0) = r.clone() else { break };
+        let f0 = r0.norm_squared();
+        let h = 1e-5;
+        let mut jac = DMatrix::zeros(r0.len(), n);
+        let mut ok = true;
+        for k in 0..n {
+            let mut up = u.clone();
+            up[k] += h;
+            match residuals(&up) {
+                Some(rk) => jac.set_column(k, &((rk - &r0) / h)),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            break;
+        }
+        let jtj = jac.transpose() * &jac;
+        let jtr = jac.transpose() * &r0;
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut a = jtj.clone();
+            for k in 0..n {
+                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
+            }
+            let Some(delta) = a.cholesky().map(|c| c.solve(&(-&jtr))) else {
+                lambda *= 4.0;
+                continue;
+            };
+            let trial: Vec<f64> = u
+                .iter()
+                .zip(delta.iter())
+                .map(|(x, d)| (x + d).clamp(lo, hi))
+                .collect();
+            if let Some(rt) = residuals(&trial) {
+                if rt.norm_squared() < f0 {
+                    *u = trial;
+                    r = Some(rt);
+                    lambda = (lambda / 3.0).max(1e-9);
+                    improved = true;
+                    break;
+                }
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+        if let Some(rn) = &r {
+            if f0 - rn.norm_squared() < 1e-10 * f0 {
+                break;
+            }
+        }
+    }
+}
+
+/// Fit a Prony series to a master curve (Eq. 33-39, steps in the module doc).
+pub fn fit_prony(data: &[MasterPoint], params: &PronyFitParams) -> Result<PronyFit, IdentifyError> {
+    let what = "Prony fit";
+    let n = params.branches;
+    let (ws, wl, e_target) = check_inputs(data, params)?;
     // Step 1: Eq. 33-34.
     let wmin = data
         .iter()
@@ -516,62 +596,7 @@ pub fn fit_prony(data: &[MasterPoint], params: &PronyFitParams) -> Result<PronyF
         let fin = finalize(&e, &t, e_target, params)?;
         Some(relative_residuals(&fin.moduli, &fin.tau, data))
     };
-    let mut r = residuals(&u);
-    let mut lambda = 1e-2;
-    for _ in 0..params.adapt_iterations {
-        let Some(r0) = r.clone() else { break };
-        let f0 = r0.norm_squared();
-        let h = 1e-5;
-        let mut jac = DMatrix::zeros(r0.len(), n);
-        let mut ok = true;
-        for k in 0..n {
-            let mut up = u.clone();
-            up[k] += h;
-            match residuals(&up) {
-                Some(rk) => jac.set_column(k, &((rk - &r0) / h)),
-                None => ok = false,
-            }
-        }
-        if !ok {
-            break;
-        }
-        let jtj = jac.transpose() * &jac;
-        let jtr = jac.transpose() * &r0;
-        let mut improved = false;
-        for _ in 0..8 {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
-            }
-            let Some(delta) = a.cholesky().map(|c| c.solve(&(-&jtr))) else {
-                lambda *= 4.0;
-                continue;
-            };
-            let trial: Vec<f64> = u
-                .iter()
-                .zip(delta.iter())
-                .map(|(x, d)| (x + d).clamp(lo, hi))
-                .collect();
-            if let Some(rt) = residuals(&trial) {
-                if rt.norm_squared() < f0 {
-                    u = trial;
-                    r = Some(rt);
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    break;
-                }
-            }
-            lambda *= 4.0;
-        }
-        if !improved {
-            break;
-        }
-        if let Some(rn) = &r {
-            if f0 - rn.norm_squared() < 1e-10 * f0 {
-                break;
-            }
-        }
-    }
+    adapt_tau(&mut u, &residuals, lo, hi, params.adapt_iterations);
     // Keep the τ descending (Table 2 order); equal τ are merged by the
     // systems (one of the two columns gets a zero modulus and is removed).
     u.sort_by(|a, b| b.total_cmp(a));

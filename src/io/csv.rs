@@ -39,28 +39,23 @@ impl CsvTable {
                 None => header = Some(cells),
                 Some(h) => {
                     if cells.len() != h.len() {
-                        return Err(Error::Csv {
-                            file: file.to_path_buf(),
-                            line: line_no,
-                            column: "*".into(),
-                            reason: format!(
+                        return Err(Error::csv(
+                            file,
+                            line_no,
+                            "*",
+                            format!(
                                 "expected {} comma-separated values (header: {}), found {}",
                                 h.len(),
                                 h.join(","),
                                 cells.len()
                             ),
-                        });
+                        ));
                     }
                     rows.push((line_no, cells));
                 }
             }
         }
-        let header = header.ok_or_else(|| Error::Csv {
-            file: file.to_path_buf(),
-            line: 1,
-            column: "*".into(),
-            reason: "file has no header line".into(),
-        })?;
+        let header = header.ok_or_else(|| Error::csv(file, 1, "*", "file has no header line"))?;
         Ok(CsvTable {
             file: file.to_path_buf(),
             header,
@@ -70,18 +65,16 @@ impl CsvTable {
 
     /// Index of a column by name, or an error listing the columns found.
     pub fn column(&self, name: &str) -> Result<usize> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| Error::Csv {
-                file: self.file.clone(),
-                line: 1,
-                column: name.into(),
-                reason: format!(
+        self.header.iter().position(|h| h == name).ok_or_else(|| {
+            self.error(
+                1,
+                name,
+                format!(
                     "required column is missing (found: {})",
                     self.header.join(",")
                 ),
-            })
+            )
+        })
     }
 
     /// Index of an optional column.
@@ -100,31 +93,18 @@ impl CsvTable {
 
     /// Parse one cell as a finite f64.
     pub fn parse_f64(&self, line: usize, column: &str, cell: &str) -> Result<f64> {
-        let v: f64 = cell.parse().map_err(|_| Error::Csv {
-            file: self.file.clone(),
-            line,
-            column: column.into(),
-            reason: format!("'{cell}' is not a number"),
-        })?;
+        let v: f64 = cell
+            .parse()
+            .map_err(|_| self.error(line, column, format!("'{cell}' is not a number")))?;
         if !v.is_finite() {
-            return Err(Error::Csv {
-                file: self.file.clone(),
-                line,
-                column: column.into(),
-                reason: format!("value '{cell}' is not finite"),
-            });
+            return Err(self.error(line, column, format!("value '{cell}' is not finite")));
         }
         Ok(v)
     }
 
     /// Build a CSV error at a given line.
     pub fn error(&self, line: usize, column: &str, reason: impl Into<String>) -> Error {
-        Error::Csv {
-            file: self.file.clone(),
-            line,
-            column: column.into(),
-            reason: reason.into(),
-        }
+        Error::csv(self.file.clone(), line, column, reason)
     }
 }
 

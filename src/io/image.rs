@@ -40,7 +40,9 @@ pub fn png_bytes(img: &image::RgbImage, small: bool) -> Result<Vec<u8>> {
         CompressionType::Fast
     };
     let enc = PngEncoder::new_with_quality(&mut bytes, level, FilterType::Adaptive);
-    img.write_with_encoder(enc)
-        .map_err(|e| Error::stage("png encoding", e))?;
+    img.write_with_encoder(enc).map_err(|e| Error::Encode {
+        what: "PNG".into(),
+        reason: e.to_string(),
+    })?;
     Ok(bytes)
 }

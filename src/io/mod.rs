@@ -1,5 +1,5 @@
 //! File formats shared by all stages: CSV tables with comments, staged
-//! (atomic) output folders, JSON/TOML helpers. Stages never touch files; the
+//! (atomic) output folders, photos, TOML. Stages never touch files; the
 //! pipeline uses these.
 
 mod csv;
@@ -18,11 +18,9 @@ pub fn read_text(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
 }
 
-/// Read and parse a TOML file into `T`, naming the file on failure.
+/// Read and parse a TOML file into `T`, naming the file on failure (the
+/// typed input files are read by `crate::config`, with the key's line).
 pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     let text = read_text(path)?;
-    toml::from_str(&text).map_err(|e| Error::Config {
-        file: path.to_path_buf(),
-        reason: e.to_string(),
-    })
+    toml::from_str(&text).map_err(|e| Error::config(path, e.to_string()))
 }

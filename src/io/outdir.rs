@@ -65,7 +65,10 @@ impl OutDir {
 
     /// Write a value as pretty JSON.
     pub fn write_json<T: serde::Serialize>(&self, rel: &str, value: &T) -> Result<PathBuf> {
-        let s = serde_json::to_string_pretty(value).map_err(|e| Error::stage(rel, e))?;
+        let s = serde_json::to_string_pretty(value).map_err(|e| Error::Encode {
+            what: rel.into(),
+            reason: e.to_string(),
+        })?;
         self.write(rel, s + "\n")
     }
 

@@ -27,15 +27,6 @@ impl ParamError {
     }
 }
 
-impl From<ParamError> for crate::Error {
-    fn from(e: ParamError) -> Self {
-        crate::Error::Stage {
-            context: "material".into(),
-            reason: e.to_string(),
-        }
-    }
-}
-
 /// Require a finite value.
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64, ParamError> {
     if v.is_finite() {

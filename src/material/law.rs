@@ -35,6 +35,41 @@ pub trait Material: Send + Sync {
     ) -> (Matrix3<f64>, Matrix6<f64>);
 }
 
+/// A material without history: stress and tangent depend on `C` alone, so
+/// the time step and the history slices of [`Material::update`] are unused.
+/// Every `Hyperelastic` law is a [`Material`] with `history_len() == 0`.
+pub trait Hyperelastic: Send + Sync {
+    /// Strain energy density at `C`.
+    #[allow(non_snake_case)]
+    fn strain_energy(&self, C: &Matrix3<f64>) -> f64;
+
+    /// `S = 2 ∂Ψ/∂C` and `D = dS/dE` (Voigt) at `C`.
+    #[allow(non_snake_case)]
+    fn stress_tangent(&self, C: &Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f64>);
+}
+
+impl<T: Hyperelastic> Material for T {
+    fn history_len(&self) -> usize {
+        0
+    }
+
+    #[allow(non_snake_case)]
+    fn energy(&self, C: &Matrix3<f64>) -> f64 {
+        self.strain_energy(C)
+    }
+
+    #[allow(non_snake_case)]
+    fn update(
+        &self,
+        C: &Matrix3<f64>,
+        _dt: f64,
+        _h_n: &[f64],
+        _h_new: &mut [f64],
+    ) -> (Matrix3<f64>, Matrix6<f64>) {
+        self.stress_tangent(C)
+    }
+}
+
 /// Cauchy stress `σ = F S Fᵀ / J` from a second Piola-Kirchhoff stress `S`.
 #[allow(non_snake_case)]
 pub fn cauchy_stress(F: &Matrix3<f64>, S: &Matrix3<f64>) -> Matrix3<f64> {

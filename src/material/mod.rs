@@ -11,10 +11,13 @@
 //! * [`Viscoelastic`]: Yeoh + generalized Maxwell (Eq. 10-14), with the
 //!   γ normalisation stated on the type.
 //! * [`NeoHooke`]: compressible neo-Hookean reference material for verification.
-//! * [`MaterialFile`]: `material.toml`, validated, builds a `Box<dyn Material>`.
+//! * [`FrictionMap`]: the friction characteristic μ_sp(p, v) (bilinear in p
+//!   and ln v over the measured grid).
+//!
+//! The material file is read by `crate::config::MaterialFile`.
 
 mod error;
-mod file;
+mod friction;
 mod law;
 mod maxwell;
 mod neo_hooke;
@@ -23,8 +26,9 @@ mod volumetric;
 mod yeoh;
 
 pub use error::ParamError;
-pub use file::{prony_toml, yeoh_toml, MaterialFile, YeohParams};
-pub use law::{cauchy_stress, Material};
+pub(crate) use error::{finite, positive};
+pub use friction::{FrictionError, FrictionMap, Interpolated};
+pub use law::{cauchy_stress, Hyperelastic, Material};
 pub use maxwell::{Prony, Viscoelastic, PAPER_GAMMA, PAPER_TAU};
 pub use neo_hooke::NeoHooke;
 pub use volumetric::Volumetric;

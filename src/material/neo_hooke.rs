@@ -7,7 +7,7 @@
 //! tangent are checked against finite differences in `tests/fe_consistency.rs`.
 #![allow(non_snake_case)]
 
-use super::Material;
+use super::Hyperelastic;
 use nalgebra::{Matrix3, Matrix6};
 
 /// Compressible neo-Hookean material with Lame constants `mu`, `lambda` (MPa).
@@ -33,21 +33,12 @@ impl NeoHooke {
     }
 }
 
-impl Material for NeoHooke {
-    fn history_len(&self) -> usize {
-        0
-    }
-    fn energy(&self, C: &Matrix3<f64>) -> f64 {
+impl Hyperelastic for NeoHooke {
+    fn strain_energy(&self, C: &Matrix3<f64>) -> f64 {
         let J = C.determinant().sqrt();
         0.5 * self.mu * (C.trace() - 3.0 - 2.0 * J.ln()) + 0.5 * self.lambda * J.ln().powi(2)
     }
-    fn update(
-        &self,
-        C: &Matrix3<f64>,
-        _dt: f64,
-        _h_n: &[f64],
-        _h_new: &mut [f64],
-    ) -> (Matrix3<f64>, Matrix6<f64>) {
+    fn stress_tangent(&self, C: &Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f64>) {
         let Ci = C.try_inverse().unwrap();
         let lnJ = 0.5 * C.determinant().ln();
         let S = self.mu * (Matrix3::identity() - Ci) + self.lambda * lnJ * Ci;

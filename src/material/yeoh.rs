@@ -2,7 +2,7 @@
 //! Eq. 15-19).
 
 use super::error::{finite, positive, ParamError};
-use super::law::Material;
+use super::law::Hyperelastic;
 use super::voigt::{assemble, identity, Kinematics};
 use super::volumetric::Volumetric;
 use nalgebra::{Matrix3, Matrix6, Vector6};
@@ -167,25 +167,15 @@ pub const PAPER_C30: f64 = 0.02483;
 /// Poisson's ratio of Eq. 19.
 pub const PAPER_NU: f64 = 0.49;
 
-impl Material for Yeoh {
-    fn history_len(&self) -> usize {
-        0
-    }
-
+impl Hyperelastic for Yeoh {
     #[allow(non_snake_case)]
-    fn energy(&self, C: &Matrix3<f64>) -> f64 {
+    fn strain_energy(&self, C: &Matrix3<f64>) -> f64 {
         let k = Kinematics::new(C);
         self.iso_energy(k.I1_bar) + self.vol.energy(k.J)
     }
 
     #[allow(non_snake_case)]
-    fn update(
-        &self,
-        C: &Matrix3<f64>,
-        _dt: f64,
-        _h_n: &[f64],
-        _h_new: &mut [f64],
-    ) -> (Matrix3<f64>, Matrix6<f64>) {
+    fn stress_tangent(&self, C: &Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f64>) {
         let k = Kinematics::new(C);
         let (si, sv, d) = self.stress_parts(&k, 1.0);
         (super::voigt::from_voigt(&(si + sv)), d)

@@ -41,15 +41,3 @@ pub enum MeshError {
         reason: String,
     },
 }
-
-impl From<MeshError> for crate::Error {
-    fn from(e: MeshError) -> Self {
-        match e {
-            MeshError::Parse { file, line, reason } => crate::Error::Stage {
-                context: format!("{}:{line}", file.display()),
-                reason,
-            },
-            other => crate::Error::stage("mesh", other),
-        }
-    }
-}

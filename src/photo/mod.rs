@@ -232,12 +232,6 @@ pub enum ContourError {
     },
 }
 
-impl From<ContourError> for crate::Error {
-    fn from(e: ContourError) -> Self {
-        crate::Error::stage("photo contour", e)
-    }
-}
-
 /// Photo -> closed sub-pixel block contour (Section 2.5.1), by the method in
 /// `params`.
 pub fn contour_from_photo(img: &RgbImage, params: &ContourParams) -> crate::Result<ContourOutput> {

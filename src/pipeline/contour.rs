@@ -30,10 +30,7 @@ pub fn contour_of_photo_file(
     check_length(photo, length_mm)?;
     let img = read_photo(photo)?;
     let ctx = photo.display().to_string();
-    let output = contour_from_photo(&img, params).map_err(|e| match e {
-        Error::Stage { reason, .. } => Error::stage(ctx.clone(), reason),
-        other => other,
-    })?;
+    let output = contour_from_photo(&img, params).map_err(|e| Error::context(ctx.clone(), e))?;
     let levelled = level_contour(
         &output.pixel,
         output.top_y_px,
@@ -41,7 +38,7 @@ pub fn contour_of_photo_file(
         output.top_slope,
     );
     let scaled = scale_to_mm(&levelled, length_mm, Some(output.top_y_px))
-        .map_err(|e| Error::stage(ctx.clone(), e))?;
+        .map_err(|e| Error::context(ctx.clone(), e))?;
     Ok(ContourRun {
         output,
         scaled,

@@ -49,11 +49,10 @@ pub struct DemoSummary {
 pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
     let test_dir = job.campaign.join("tests").join(&job.test);
     if !test_dir.is_dir() {
-        return Err(Error::Config {
-            file: test_dir,
-            reason: "test folder not found (expected <campaign>/tests/<name>/ as in FORMATS.md)"
-                .into(),
-        });
+        return Err(Error::config(
+            test_dir,
+            "test folder not found (expected <campaign>/tests/<name>/ as in FORMATS.md)",
+        ));
     }
     let inputs = read_test_folder(&test_dir)?;
     let dir = OutDir::new(&job.out)?;
@@ -92,7 +91,7 @@ pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
         steps: None,
         out: dir.path("simulate")?,
         frames: true,
-        friction: Default::default(),
+        solver: Default::default(),
         // the mesh's node sets carry the leading edge chosen above
         leading: LeadingOption::Auto,
     })?;

@@ -1,12 +1,12 @@
 //! `treadwear fit`: data files -> identification stages -> TOML and SVG.
 
+use crate::config::{prony_toml, MaterialFile, YeohParams};
 use crate::error::{Error, Result};
 use crate::identify::{
     fit_prony, fit_yeoh, MasterPoint, Mode, PronyFit, PronyFitParams, TestPoint, YeohFit,
     YeohFitParams,
 };
 use crate::io::{read_csv, OutDir};
-use crate::material::{prony_toml, MaterialFile, YeohParams};
 use crate::report::{panels, Plot, Scale, Series, Style, PALETTE};
 use std::path::{Path, PathBuf};
 
@@ -92,18 +92,18 @@ pub fn fit_yeoh_file(data: &Path, modes: &[Mode], out: &Path) -> Result<YeohFitO
     if used < 3 {
         let t = read_csv(data)?;
         let last = t.rows.last().map(|r| r.0).unwrap_or(1);
-        return Err(Error::Csv {
-            file: data.to_path_buf(),
-            line: last,
-            column: "mode".into(),
-            reason: format!(
+        return Err(Error::csv(
+            data,
+            last,
+            "mode",
+            format!(
                 "{used} data points in the selected modes ({}), need at least 3 for C10, C20, C30",
                 modes.iter().map(|m| m.name()).collect::<Vec<_>>().join(",")
             ),
-        });
+        ));
     }
-    let fit = fit_yeoh(&points, &params)
-        .map_err(|e| Error::stage(data.display().to_string(), e.reason))?;
+    let fit =
+        fit_yeoh(&points, &params).map_err(|e| Error::context(data.display().to_string(), e))?;
     let material = MaterialFile::new(
         YeohParams {
             c10: fit.c[0],
@@ -115,9 +115,12 @@ pub fn fit_yeoh_file(data: &Path, modes: &[Mode], out: &Path) -> Result<YeohFitO
         None,
     )
     .map_err(|e| {
-        Error::stage(
-            data.display().to_string(),
-            format!("fitted parameters are not a valid material: {e}"),
+        Error::context(
+            format!(
+                "{}: fitted parameters are not a valid material",
+                data.display()
+            ),
+            e,
         )
     })?;
     let toml = material.to_toml();
@@ -219,20 +222,20 @@ pub fn fit_prony_file(
     if points.len() < params.branches + 1 {
         let t = read_csv(data)?;
         let last = t.rows.last().map(|r| r.0).unwrap_or(1);
-        return Err(Error::Csv {
-            file: data.to_path_buf(),
-            line: last,
-            column: "frequency_hz".into(),
-            reason: format!(
+        return Err(Error::csv(
+            data,
+            last,
+            "frequency_hz",
+            format!(
                 "{} master-curve points, need at least n + 1 = {} for {} branches",
                 points.len(),
                 params.branches + 1,
                 params.branches
             ),
-        });
+        ));
     }
-    let fit = fit_prony(&points, params)
-        .map_err(|e| Error::stage(data.display().to_string(), e.reason))?;
+    let fit =
+        fit_prony(&points, params).map_err(|e| Error::context(data.display().to_string(), e))?;
     let toml = match material {
         Some(m) => {
             let mut m = m.clone();

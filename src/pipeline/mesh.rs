@@ -35,23 +35,23 @@ pub fn parse_contour_csv(text: &str, file: &Path) -> Result<Contour> {
         lines.pop();
     }
     if pts.len() < MIN_CONTOUR_POINTS {
-        return Err(Error::Csv {
-            file: file.to_path_buf(),
-            line: t.rows.last().map_or(1, |r| r.0),
-            column: "*".into(),
-            reason: format!(
+        return Err(Error::csv(
+            file,
+            t.rows.last().map_or(1, |r| r.0),
+            "*",
+            format!(
                 "the contour has {} distinct points, at least {MIN_CONTOUR_POINTS} are needed",
                 pts.len()
             ),
-        });
+        ));
     }
     if let Some((i, j, at)) = segments_cross(&pts) {
         let m = pts.len();
-        return Err(Error::Csv {
-            file: file.to_path_buf(),
-            line: lines[i],
-            column: "*".into(),
-            reason: format!(
+        return Err(Error::csv(
+            file,
+            lines[i],
+            "*",
+            format!(
                 "the contour crosses itself at ({:.4}, {:.4}) mm: the segment from line {} to line {} crosses the segment from line {} to line {}",
                 at[0],
                 at[1],
@@ -60,7 +60,7 @@ pub fn parse_contour_csv(text: &str, file: &Path) -> Result<Contour> {
                 lines[j],
                 lines[(j + 1) % m]
             ),
-        });
+        ));
     }
     Ok(Contour::new(pts))
 }
@@ -158,13 +158,8 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
         (Some(path), None) => {
             let c = read_contour_csv(path)?;
             let leading = leading_choice(&c, job.leading)?;
-            let r = mesh_contour(&c, &job.params).map_err(|e| match e {
-                Error::Stage { context, reason } => Error::Stage {
-                    context: format!("{}: {context}", path.display()),
-                    reason,
-                },
-                other => other,
-            })?;
+            let r = mesh_contour(&c, &job.params)
+                .map_err(|e| Error::context(path.display().to_string(), e))?;
             let s = MeshSummary {
                 source: "contour".into(),
                 dim: 2,

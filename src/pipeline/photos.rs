@@ -7,16 +7,17 @@
 //! [`OutDir`].
 
 use crate::compare::{photo_wear, PhotoWear, PhotoWearParams};
+use crate::config::{defaults, CampaignFile, TestCase};
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
+use crate::io::OutDir;
 use crate::io::{png_bytes, read_photo};
-use crate::io::{read_csv, read_toml, OutDir};
 use crate::photo::align::{self, AlignParams, Alignment, Exclusion};
 use crate::photo::{
     contour_from_photo, level_contour, pixel_to_mm, scale_to_mm, ContourParams, PixelContour,
 };
 use image::{GrayImage, Rgb, RgbImage};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -141,9 +142,9 @@ fn undistorted_contours(
 pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Result<PairResult> {
     let t0 = Instant::now();
     let cb = contour_from_photo(before, &p.contour_before)
-        .map_err(|e| Error::stage("before photo", e))?;
-    let ca =
-        contour_from_photo(after, &p.contour_after).map_err(|e| Error::stage("after photo", e))?;
+        .map_err(|e| Error::context("before photo", e))?;
+    let ca = contour_from_photo(after, &p.contour_after)
+        .map_err(|e| Error::context("after photo", e))?;
     let contour_s = t0.elapsed().as_secs_f64();
     let ex = Exclusion {
         before: vec![bbox_rect(cb.block_mask_bbox)],
@@ -193,38 +194,6 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     })
 }
 
-/// `test.toml` (FORMATS.md).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TestToml {
-    pressure_mpa: f64,
-    velocity_mm_s: f64,
-    runs: u32,
-    #[serde(default)]
-    photo: Option<PhotoHints>,
-}
-
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PhotoHints {
-    block_length_mm: Option<f64>,
-    top_y_px: Option<[f64; 2]>,
-    seed_px: Option<[f64; 2]>,
-}
-
-/// The keys of `campaign.toml` this command uses (others are ignored here).
-#[derive(Debug, Clone, Deserialize)]
-struct CampaignToml {
-    block: Option<CampaignBlock>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-struct CampaignBlock {
-    length_mm: Option<f64>,
-    width_mm: Option<f64>,
-    density_g_per_mm3: Option<f64>,
-}
-
 /// A test folder's inputs.
 #[derive(Debug, Clone)]
 pub struct TestInputs {
@@ -245,134 +214,61 @@ pub struct TestInputs {
     pub notes: Vec<String>,
 }
 
-fn photo_path(dir: &Path, stem: &str) -> Result<PathBuf> {
-    for ext in ["png", "jpg", "jpeg", "PNG", "JPG", "JPEG"] {
-        let p = dir.join(format!("{stem}.{ext}"));
-        if p.is_file() {
-            return Ok(p);
-        }
-    }
-    Err(Error::Config {
-        file: dir.join(format!("{stem}.png")),
-        reason: format!("missing: a test folder needs {stem}.png (or .jpg)"),
-    })
-}
-
-fn positive(file: &Path, key: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(Error::Config {
-            file: file.to_path_buf(),
-            reason: format!("{key} = {v}: must be a positive number"),
-        })
-    }
-}
-
-/// Read a test folder (FORMATS.md): `test.toml`, the photos, `mass.csv` if
-/// present, and the block keys of `campaign.toml` two levels up if present
-/// (else the paper's block: 30 x 20 mm, 1.12e-3 g/mm^3, with a note).
+/// Read a test folder (FORMATS.md) for the photo chain: `test.toml`, both
+/// photos, `mass.csv` if present, and the block keys of `campaign.toml` two
+/// levels up if present (else the paper's block, with a note).
 pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
-    let tt = dir.join("test.toml");
-    let t: TestToml = read_toml(&tt)?;
-    positive(&tt, "pressure_mpa", t.pressure_mpa)?;
-    positive(&tt, "velocity_mm_s", t.velocity_mm_s)?;
-    let hints = t.photo.unwrap_or_default();
+    let t = TestCase::read(dir)?;
     let mut notes = Vec::new();
-    let camp_path = dir
-        .parent()
-        .and_then(|p| p.parent())
-        .map(|p| p.join("campaign.toml"));
-    let block = match camp_path.as_ref().filter(|p| p.is_file()) {
-        Some(p) => {
-            let c: CampaignToml = read_toml(p)?;
-            c.block
-        }
+    let camp_dir = dir.parent().and_then(|p| p.parent());
+    let block = match camp_dir.filter(|d| d.join("campaign.toml").is_file()) {
+        Some(d) => CampaignFile::read_block(d)?,
         None => {
             notes.push("no campaign.toml two levels up: block width and density are the paper's (20 mm, 1.12e-3 g/mm^3)".into());
             None
         }
     };
-    let cfile = camp_path
-        .clone()
-        .unwrap_or_else(|| dir.join("campaign.toml"));
-    let mut pick = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
-        match v {
-            Some(v) => positive(&cfile, key, v),
-            None => {
-                if block.is_some() {
-                    notes.push(format!(
-                        "campaign.toml has no [block] {key}: using {default}"
-                    ));
-                }
-                Ok(default)
+    let has_block = block.is_some();
+    let block = block.unwrap_or_default();
+    let mut pick = |key: &str, v: Option<f64>, default: f64| -> f64 {
+        v.unwrap_or_else(|| {
+            if has_block {
+                notes.push(format!(
+                    "campaign.toml has no [block] {key}: using {default}"
+                ));
             }
-        }
+            default
+        })
     };
-    let width = pick("width_mm", block.as_ref().and_then(|b| b.width_mm), 20.0)?;
+    let width = pick("width_mm", block.width_mm, defaults::BLOCK.width_mm);
     let density = pick(
         "density_g_per_mm3",
-        block.as_ref().and_then(|b| b.density_g_per_mm3),
-        1.12e-3,
-    )?;
-    let length = match (
-        hints.block_length_mm,
-        block.as_ref().and_then(|b| b.length_mm),
-    ) {
-        (Some(l), _) => positive(&tt, "photo.block_length_mm", l)?,
-        (None, Some(l)) => positive(&cfile, "block.length_mm", l)?,
+        block.density_g_per_mm3,
+        defaults::BLOCK.density_g_per_mm3,
+    );
+    let length = match (t.photo.block_length_mm, block.length_mm) {
+        (Some(l), _) | (None, Some(l)) => l,
         (None, None) => {
             notes.push(
                 "no block length in test.toml [photo] or campaign.toml: using the paper's 30 mm"
                     .into(),
             );
-            30.0
+            defaults::BLOCK.length_mm
         }
-    };
-    let mass = dir.join("mass.csv");
-    let weighed = if mass.is_file() {
-        let table = read_csv(&mass)?;
-        let col = table
-            .header
-            .iter()
-            .position(|h| h == "mass_loss_mg")
-            .ok_or_else(|| Error::Csv {
-                file: mass.clone(),
-                line: 1,
-                column: "mass_loss_mg".into(),
-                reason: "missing column".into(),
-            })?;
-        match table.rows.last() {
-            Some((line, row)) => {
-                let v: f64 = row
-                    .get(col)
-                    .and_then(|s| s.trim().parse().ok())
-                    .ok_or_else(|| Error::Csv {
-                        file: mass.clone(),
-                        line: *line,
-                        column: "mass_loss_mg".into(),
-                        reason: "not a number".into(),
-                    })?;
-                Some(v)
-            }
-            None => None,
-        }
-    } else {
-        None
     };
     Ok(TestInputs {
         dir: dir.to_path_buf(),
-        before: photo_path(dir, "before")?,
-        after: photo_path(dir, "after")?,
+        before: t.require_photo("before")?,
+        after: t.require_photo("after")?,
         pressure_mpa: t.pressure_mpa,
         velocity_mm_s: t.velocity_mm_s,
         runs: t.runs,
         length_mm: length,
         width_mm: width,
         density_g_per_mm3: density,
-        top_y_px: hints.top_y_px,
-        seed_px: hints.seed_px,
-        weighed_mass_loss_mg: weighed,
+        top_y_px: t.photo.top_y_px,
+        seed_px: t.photo.seed_px,
+        weighed_mass_loss_mg: t.mass.as_ref().and_then(|m| m.final_mass_loss_mg()),
         notes,
     })
 }

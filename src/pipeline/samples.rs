@@ -95,7 +95,10 @@ pub fn test_folder_files(
         .texts
         .push((format!("{rel}/test.toml"), test_toml(cond, &pair.truth)));
     // compact JSON: the dense contours would triple in size when pretty-printed
-    let json = serde_json::to_string(&pair.truth).map_err(|e| Error::stage("truth.json", e))?;
+    let json = serde_json::to_string(&pair.truth).map_err(|e| Error::Encode {
+        what: "truth.json".into(),
+        reason: e.to_string(),
+    })?;
     files.texts.push((format!("{rel}/truth.json"), json + "\n"));
     Ok(())
 }

@@ -5,15 +5,13 @@
 //! everything up to the last converged increment, with `"status": "failed"`
 //! and the error in `result.json`, and then returns the error (exit code 2).
 
-use crate::config::Campaign;
+use crate::config::{defaults, Campaign, MaterialFile, Rig};
 use crate::error::{Error, Result};
-use crate::fe::{
-    output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
-};
+use crate::fe::{output, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES};
 use crate::geometry::orient::{detect, LeadingOption, OrientParams, Side};
 use crate::geometry::Contour;
 use crate::io::OutDir;
-use crate::material::{Material, MaterialFile};
+use crate::material::Material;
 use crate::mesh::QuadMesh;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -41,8 +39,9 @@ pub struct SimulateRequest {
     pub out: PathBuf,
     /// Write `.vtu` frames.
     pub frames: bool,
-    /// Friction regularisation.
-    pub friction: FrictionLaw,
+    /// Solver parameters (friction regularisation, tolerances; `keep_frames`
+    /// is taken from `frames`).
+    pub solver: Params,
     /// Leading edge: `Auto` keeps the mesh's node sets `leading`/`trailing`
     /// (as `treadwear mesh` named them), `MinX`/`MaxX` put `leading` there.
     pub leading: LeadingOption,
@@ -239,24 +238,8 @@ pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>,
             })
         }
     };
-    let rig = campaign.as_ref().map(|c| c.rig.clone());
-    let program = TestProgram {
-        pressure_mpa: req.pressure_mpa,
-        velocity_mm_s: req.velocity_mm_s,
-        area_mm: 0.0,
-        lift_mm: 1.0,
-        contact_dt_s: 1e-2,
-        loading_dt_s: 1.0,
-        acceleration_mm_s2: rig
-            .as_ref()
-            .map(|r| r.acceleration_mm_s2)
-            .unwrap_or(49050.0),
-        mu_alu: rig.as_ref().map(|r| r.mu_aluminium).unwrap_or(0.35),
-        mu_sp,
-        aluminium_track_mm: rig.as_ref().map(|r| r.aluminium_track_mm).unwrap_or(100.0),
-        abrasive_track_mm: rig.as_ref().map(|r| r.abrasive_track_mm).unwrap_or(200.0),
-        mu_transition_mm: 1.0,
-    };
+    let rig = campaign.as_ref().map_or(defaults::RIG, |c| c.rig);
+    let program = defaults::program(&rig, req.pressure_mpa, req.velocity_mm_s, mu_sp);
     Ok((program, material_file.build(), source))
 }
 
@@ -289,9 +272,8 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
         steps.truncate(last + 1);
     }
     let params = Params {
-        friction: req.friction,
         keep_frames: req.frames,
-        ..Params::default()
+        ..req.solver.clone()
     };
     let solver = Solver::new(&model, params)?;
     let t0 = std::time::Instant::now();
@@ -330,12 +312,12 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     };
     write_outputs(req, &sim, &result)?;
     match &sim.failure {
-        Some(e) => Err(Error::stage(
+        Some(e) => Err(Error::context(
             format!(
                 "simulate (partial results up to the last converged increment in {})",
                 req.out.display()
             ),
-            e,
+            e.clone(),
         )),
         None => Ok(result),
     }
@@ -406,20 +388,12 @@ pub fn fe_compression(
     p: f64,
 ) -> Result<(Simulation, f64)> {
     let model = Model::block(mesh, yeoh)?;
-    let program = TestProgram {
-        pressure_mpa: p,
-        velocity_mm_s: 100.0,
-        area_mm: model.top_length(),
-        lift_mm: 1.0,
-        contact_dt_s: 1e-2,
-        loading_dt_s: 1.0,
-        acceleration_mm_s2: 49050.0,
-        mu_alu: 0.0,
-        mu_sp: 0.0,
-        aluminium_track_mm: 100.0,
-        abrasive_track_mm: 200.0,
-        mu_transition_mm: 1.0,
+    let rig = Rig {
+        mu_aluminium: 0.0,
+        ..defaults::RIG
     };
+    let mut program = defaults::program(&rig, p, 100.0, 0.0);
+    program.area_mm = model.top_length();
     let mut steps = program.steps();
     steps.truncate(2);
     // The material is rate independent: the lift starts with a quarter, the

@@ -284,12 +284,6 @@ pub enum AlignError {
     OpenCv(String),
 }
 
-impl From<AlignError> for crate::Error {
-    fn from(e: AlignError) -> Self {
-        crate::Error::stage("align", e)
-    }
-}
-
 /// Working-image downsampling factor for a photo.
 pub fn work_factor(w: u32, h: u32, work_max_dim: u32) -> u32 {
     w.max(h).div_ceil(work_max_dim.max(64)).max(1)

@@ -21,13 +21,12 @@
 //! `[maxwell]` (and at the top level of the flat layout) are errors, so a
 //! misspelt key is not silently replaced by its default.
 
-use super::error::{finite, positive, ParamError};
-use super::law::Material;
-use super::maxwell::{Prony, Viscoelastic};
-use super::yeoh::Yeoh;
-use crate::error::{Error, Result};
+use super::error::ConfigError;
+use super::toml_doc::{key_line, parse_table, parse_toml};
+use crate::error::Result;
+use crate::material::{finite, positive, Material, ParamError, Prony, Viscoelastic, Yeoh};
+use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use toml::Value;
 
 /// Yeoh parameters as written in `[yeoh]` (long-term response).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,10 +45,10 @@ impl Default for YeohParams {
     /// Table 1 and ν = 0.49.
     fn default() -> Self {
         YeohParams {
-            c10: super::yeoh::PAPER_C10,
-            c20: super::yeoh::PAPER_C20,
-            c30: super::yeoh::PAPER_C30,
-            poisson: super::yeoh::PAPER_NU,
+            c10: crate::material::PAPER_C10,
+            c20: crate::material::PAPER_C20,
+            c30: crate::material::PAPER_C30,
+            poisson: crate::material::PAPER_NU,
         }
     }
 }
@@ -106,121 +105,55 @@ impl MaterialFile {
 
     /// Parse and validate TOML text; `path` names the file in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let config = |reason: String| Error::Config {
-            file: path.to_path_buf(),
-            reason,
+        let root = parse_table(text, path)?;
+        let (raw, prefix) = if root.contains_key("material") {
+            (parse_toml::<NestedToml>(text, path)?.material, "material.")
+        } else {
+            (parse_toml::<MaterialToml>(text, path)?, "")
         };
-        let root: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| config(e.to_string()))?;
-        let (table, prefix) = match root.get("material") {
-            Some(Value::Table(t)) => (t.clone(), "material."),
-            Some(_) => return Err(config("`material` must be a table".into())),
-            None => (root.clone(), ""),
+        let missing = |key: &str| ConfigError::MissingKey {
+            file: path.to_path_buf(),
+            key: format!("{prefix}{key}"),
+        };
+        let y = raw.yeoh.ok_or_else(|| missing("yeoh"))?;
+        let yeoh = YeohParams {
+            c10: y.c10.ok_or_else(|| missing("yeoh.c10"))?,
+            c20: y.c20.unwrap_or(0.0),
+            c30: y.c30.unwrap_or(0.0),
+            poisson: y.poisson.unwrap_or(crate::material::PAPER_NU),
         };
         let wrap = |e: ParamError| {
-            config(format!(
-                "{}: {}",
-                ParamError {
-                    key: format!("{prefix}{}", e.key),
-                    ..e.clone()
-                },
-                "fix the value in the material file"
-            ))
+            let key = format!("{prefix}{}", e.key);
+            crate::Error::from(ConfigError::Value {
+                file: path.to_path_buf(),
+                line: key_line(text, &key),
+                key,
+                value: e.value,
+                reason: format!("{}; fix the value in the material file", e.reason),
+            })
         };
-        let allowed_top = ["yeoh", "maxwell", "density_g_per_mm3", "file"];
-        for k in table.keys() {
-            if !allowed_top.contains(&k.as_str()) {
-                return Err(config(format!(
-                    "unknown key `{prefix}{k}` (expected yeoh, maxwell, density_g_per_mm3)"
-                )));
-            }
-        }
-        let yeoh_t = match table.get("yeoh") {
-            Some(Value::Table(t)) => t,
-            Some(_) => return Err(config(format!("`{prefix}yeoh` must be a table"))),
-            None => return Err(config(format!("missing table [{prefix}yeoh]"))),
-        };
-        check_keys(
-            yeoh_t,
-            &["c10", "c20", "c30", "poisson"],
-            &format!("{prefix}yeoh"),
-        )
-        .map_err(config)?;
-        let num = |t: &toml::Table, key: &str, default: Option<f64>, full: String| -> Result<f64> {
-            match t.get(key) {
-                Some(Value::Float(v)) => Ok(*v),
-                Some(Value::Integer(v)) => Ok(*v as f64),
-                Some(v) => Err(config(format!("`{full}` = {v}: must be a number"))),
-                None => default.ok_or_else(|| config(format!("missing key `{full}`"))),
-            }
-        };
-        let yeoh = YeohParams {
-            c10: num(yeoh_t, "c10", None, format!("{prefix}yeoh.c10"))?,
-            c20: num(yeoh_t, "c20", Some(0.0), format!("{prefix}yeoh.c20"))?,
-            c30: num(yeoh_t, "c30", Some(0.0), format!("{prefix}yeoh.c30"))?,
-            poisson: num(
-                yeoh_t,
-                "poisson",
-                Some(0.49),
-                format!("{prefix}yeoh.poisson"),
-            )?,
-        };
-        let maxwell = match table.get("maxwell") {
+        let maxwell = match raw.maxwell {
             None => None,
-            Some(Value::Table(t)) => {
-                check_keys(
-                    t,
-                    &["gamma", "tau_s", "fit_frequency_hz", "fit_weights"],
-                    &format!("{prefix}maxwell"),
-                )
-                .map_err(config)?;
-                let arr = |key: &str| -> Result<Vec<f64>> {
-                    let full = format!("{prefix}maxwell.{key}");
-                    match t.get(key) {
-                        Some(Value::Array(a)) => a
-                            .iter()
-                            .enumerate()
-                            .map(|(i, v)| match v {
-                                Value::Float(x) => Ok(*x),
-                                Value::Integer(x) => Ok(*x as f64),
-                                _ => Err(config(format!("`{full}[{i}]` = {v}: must be a number"))),
-                            })
-                            .collect(),
-                        Some(v) => Err(config(format!(
-                            "`{full}` = {v}: must be an array of numbers"
-                        ))),
-                        None => Err(config(format!("missing key `{full}`"))),
-                    }
-                };
-                let gamma = arr("gamma")?;
-                let tau = arr("tau_s")?;
+            Some(m) => {
+                let gamma = m.gamma.ok_or_else(|| missing("maxwell.gamma"))?;
+                let tau = m.tau_s.ok_or_else(|| missing("maxwell.tau_s"))?;
                 if gamma.is_empty() {
-                    return Err(config(format!(
-                        "`{prefix}maxwell.gamma` is empty: give at least one branch or drop [maxwell]"
+                    return Err(wrap(ParamError::new(
+                        "maxwell.gamma",
+                        "[]",
+                        "is empty: give at least one branch or drop [maxwell]",
                     )));
                 }
                 Some(Prony::new(gamma, tau).map_err(wrap)?)
             }
-            Some(_) => return Err(config(format!("`{prefix}maxwell` must be a table"))),
         };
-        let density_g_per_mm3 = match table.get("density_g_per_mm3") {
-            None => None,
-            Some(_) => Some(num(
-                &table,
-                "density_g_per_mm3",
-                None,
-                format!("{prefix}density_g_per_mm3"),
-            )?),
-        };
-        let mut m = MaterialFile {
+        let m = MaterialFile {
             path: path.to_path_buf(),
             yeoh,
             maxwell,
-            density_g_per_mm3,
+            density_g_per_mm3: raw.density_g_per_mm3,
         };
         m.validate().map_err(wrap)?;
-        m.path = path.to_path_buf();
         Ok(m)
     }
 
@@ -286,14 +219,40 @@ pub fn prony_toml(p: &Prony) -> String {
     )
 }
 
-fn check_keys(t: &toml::Table, allowed: &[&str], table: &str) -> std::result::Result<(), String> {
-    for k in t.keys() {
-        if !allowed.contains(&k.as_str()) {
-            return Err(format!(
-                "unknown key `{table}.{k}` (expected one of: {})",
-                allowed.join(", ")
-            ));
-        }
-    }
-    Ok(())
+/// The material keys as written (flat layout, or under `[material]`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialToml {
+    yeoh: Option<YeohToml>,
+    maxwell: Option<MaxwellToml>,
+    density_g_per_mm3: Option<f64>,
+}
+
+/// The `[material.*]` nesting of `parameters.toml`: other tables are not
+/// the material's and are left alone.
+#[derive(Debug, Deserialize)]
+struct NestedToml {
+    material: MaterialToml,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct YeohToml {
+    c10: Option<f64>,
+    c20: Option<f64>,
+    c30: Option<f64>,
+    poisson: Option<f64>,
+}
+
+/// `[maxwell]`; `fit_frequency_hz` and `fit_weights` (the fit settings of
+/// `parameters.toml`) are accepted and not used.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaxwellToml {
+    gamma: Option<Vec<f64>>,
+    tau_s: Option<Vec<f64>>,
+    #[serde(rename = "fit_frequency_hz")]
+    _fit_frequency_hz: Option<toml::Value>,
+    #[serde(rename = "fit_weights")]
+    _fit_weights: Option<toml::Value>,
 }

@@ -1,0 +1,254 @@
+//! friction.csv and wear.csv (FORMATS.md): the quasi-steady friction and
+//! wear characteristics, one row per test condition. Every error names the
+//! file, the line and the column. Extra numeric columns are kept (candidate
+//! covariates for the residual analysis); extra non-numeric columns are
+//! rejected, since FORMATS.md allows only numeric extras.
+
+use super::error::ConfigError;
+use crate::error::Result;
+use crate::io::{read_csv, CsvTable};
+use crate::material::{FrictionMap, Interpolated};
+use std::path::{Path, PathBuf};
+
+/// One row of friction.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionRow {
+    /// 1-based line in the file.
+    pub line: usize,
+    /// Pressure (MPa).
+    pub pressure_mpa: f64,
+    /// Velocity (mm/s).
+    pub velocity_mm_s: f64,
+    /// Mean steady-state friction coefficient.
+    pub mu: f64,
+    /// Standard deviation, if given.
+    pub mu_std: Option<f64>,
+    /// Repetitions, if given.
+    pub repetitions: Option<f64>,
+    /// Extra numeric columns, in the order of [`FrictionTable::extra_columns`].
+    pub extra: Vec<f64>,
+}
+
+/// friction.csv: the quasi-steady friction characteristic μ_sp(p, v).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionTable {
+    /// File read.
+    pub file: PathBuf,
+    /// Rows in file order.
+    pub rows: Vec<FrictionRow>,
+    /// Names of the extra numeric columns.
+    pub extra_columns: Vec<String>,
+}
+
+/// One row of wear.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearRow {
+    /// 1-based line in the file.
+    pub line: usize,
+    /// Pressure (MPa).
+    pub pressure_mpa: f64,
+    /// Velocity (mm/s).
+    pub velocity_mm_s: f64,
+    /// Abrasive sliding distance of the weighing (mm).
+    pub sliding_distance_mm: f64,
+    /// Mean mass loss (mg).
+    pub mass_loss_mg: f64,
+    /// Standard deviation (mg), if given.
+    pub mass_loss_std_mg: Option<f64>,
+    /// Repetitions, if given.
+    pub repetitions: Option<f64>,
+    /// Friction measured in the same runs, if given.
+    pub mu: Option<f64>,
+    /// Extra numeric columns (covariates), in the order of [`WearTable::extra_columns`].
+    pub extra: Vec<f64>,
+}
+
+/// wear.csv: the quasi-steady wear characteristic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearTable {
+    /// File read.
+    pub file: PathBuf,
+    /// Rows in file order.
+    pub rows: Vec<WearRow>,
+    /// Names of the extra numeric columns (candidate covariates).
+    pub extra_columns: Vec<String>,
+}
+
+/// Parse the extra (non-contract) columns of a row as numbers.
+fn extras(t: &CsvTable, known: &[&str], line: usize, cells: &[String]) -> Result<Vec<f64>> {
+    t.header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| !known.contains(&h.as_str()))
+        .map(|(i, h)| {
+            t.parse_f64(line, h, &cells[i]).map_err(|_| {
+                t.error(
+                    line,
+                    h,
+                    format!(
+                        "extra column '{h}' must be numeric (found '{}'); FORMATS.md keeps only numeric extra columns",
+                        cells[i]
+                    ),
+                )
+            })
+        })
+        .collect()
+}
+
+fn opt(t: &CsvTable, name: &str, line: usize, cells: &[String]) -> Result<Option<f64>> {
+    match t.optional_column(name) {
+        Some(c) if !cells[c].is_empty() => Ok(Some(t.parse_f64(line, name, &cells[c])?)),
+        _ => Ok(None),
+    }
+}
+
+/// The cell of column `c` (called `name`) as a number > 0.
+fn positive(t: &CsvTable, c: usize, name: &str, line: usize, cells: &[String]) -> Result<f64> {
+    let v = t.parse_f64(line, name, &cells[c])?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(t.error(line, name, format!("{v} must be positive")))
+    }
+}
+
+/// Names of the columns that are not in `known` (candidate covariates).
+fn extra_columns(t: &CsvTable, known: &[&str]) -> Vec<String> {
+    t.header
+        .iter()
+        .filter(|h| !known.contains(&h.as_str()))
+        .cloned()
+        .collect()
+}
+
+impl FrictionTable {
+    const KNOWN: [&'static str; 5] = [
+        "pressure_mpa",
+        "velocity_mm_s",
+        "mu",
+        "mu_std",
+        "repetitions",
+    ];
+
+    /// Read and validate friction.csv.
+    pub fn read(path: &Path) -> Result<Self> {
+        Self::from_table(&read_csv(path)?)
+    }
+
+    /// Validate a parsed table.
+    pub fn from_table(t: &CsvTable) -> Result<Self> {
+        let (cp, cv, cm) = (
+            t.column("pressure_mpa")?,
+            t.column("velocity_mm_s")?,
+            t.column("mu")?,
+        );
+        let mut rows: Vec<FrictionRow> = Vec::new();
+        for (line, cells) in &t.rows {
+            let p = positive(t, cp, "pressure_mpa", *line, cells)?;
+            let v = positive(t, cv, "velocity_mm_s", *line, cells)?;
+            let mu = positive(t, cm, "mu", *line, cells)?;
+            if let Some(prev) = rows
+                .iter()
+                .find(|r| r.pressure_mpa == p && r.velocity_mm_s == v)
+            {
+                return Err(t.error(
+                    *line,
+                    "pressure_mpa",
+                    format!("condition (p = {p}, v = {v}) repeats line {}", prev.line),
+                ));
+            }
+            rows.push(FrictionRow {
+                line: *line,
+                pressure_mpa: p,
+                velocity_mm_s: v,
+                mu,
+                mu_std: opt(t, "mu_std", *line, cells)?,
+                repetitions: opt(t, "repetitions", *line, cells)?,
+                extra: extras(t, &Self::KNOWN, *line, cells)?,
+            });
+        }
+        if rows.is_empty() {
+            return Err(t.error(1, "*", "no data rows"));
+        }
+        Ok(FrictionTable {
+            file: t.file.clone(),
+            rows,
+            extra_columns: extra_columns(t, &Self::KNOWN),
+        })
+    }
+
+    /// The μ_sp(p, v) model of these rows ([`FrictionMap`]).
+    pub fn map(&self) -> FrictionMap {
+        let points = self
+            .rows
+            .iter()
+            .map(|r| [r.pressure_mpa, r.velocity_mm_s, r.mu])
+            .collect();
+        FrictionMap::new(points, self.file.display().to_string())
+            .expect("a validated friction table has rows")
+    }
+
+    /// μ_sp(p, v) of [`FrictionTable::map`]; a grid corner the interpolation
+    /// needs but the file lacks is an error naming the file.
+    pub fn mu_sp(&self, p: f64, v: f64) -> Result<Interpolated> {
+        self.map().mu_sp(p, v).map_err(|e| {
+            ConfigError::Invalid {
+                file: self.file.clone(),
+                reason: e.to_string(),
+            }
+            .into()
+        })
+    }
+}
+
+impl WearTable {
+    const KNOWN: [&'static str; 7] = [
+        "pressure_mpa",
+        "velocity_mm_s",
+        "sliding_distance_mm",
+        "mass_loss_mg",
+        "mass_loss_std_mg",
+        "repetitions",
+        "mu",
+    ];
+
+    /// Read and validate wear.csv.
+    pub fn read(path: &Path) -> Result<Self> {
+        Self::from_table(&read_csv(path)?)
+    }
+
+    /// Validate a parsed table.
+    pub fn from_table(t: &CsvTable) -> Result<Self> {
+        let cp = t.column("pressure_mpa")?;
+        let cv = t.column("velocity_mm_s")?;
+        let cd = t.column("sliding_distance_mm")?;
+        let cm = t.column("mass_loss_mg")?;
+        let mut rows = Vec::new();
+        for (line, cells) in &t.rows {
+            let line = *line;
+            let mass = t.parse_f64(line, "mass_loss_mg", &cells[cm])?;
+            if mass < 0.0 {
+                return Err(t.error(line, "mass_loss_mg", format!("{mass} must not be negative")));
+            }
+            rows.push(WearRow {
+                line,
+                pressure_mpa: positive(t, cp, "pressure_mpa", line, cells)?,
+                velocity_mm_s: positive(t, cv, "velocity_mm_s", line, cells)?,
+                sliding_distance_mm: positive(t, cd, "sliding_distance_mm", line, cells)?,
+                mass_loss_mg: mass,
+                mass_loss_std_mg: opt(t, "mass_loss_std_mg", line, cells)?,
+                repetitions: opt(t, "repetitions", line, cells)?,
+                mu: opt(t, "mu", line, cells)?,
+                extra: extras(t, &Self::KNOWN, line, cells)?,
+            });
+        }
+        if rows.is_empty() {
+            return Err(t.error(1, "*", "no data rows"));
+        }
+        Ok(WearTable {
+            file: t.file.clone(),
+            rows,
+            extra_columns: extra_columns(t, &Self::KNOWN),
+        })
+    }
+}
