@@ -25,7 +25,8 @@ fn steps(model: &Model) -> Vec<Step> {
     TestProgram {
         aluminium_track_mm: 5.0,
         abrasive_track_mm: 10.0,
-        ..TestProgram::paper(1.2, 100.0, model.top_length(), 0.35, 1.0)
+        area_mm: model.top_length(),
+        ..treadwear::config::defaults::program(&treadwear::config::defaults::RIG, 1.2, 100.0, 1.0)
     }
     .steps()
 }

@@ -38,7 +38,8 @@ fn streamed_frictional_energy_equals_work_of_friction_force_in_steady_sliding() 
     let program = TestProgram {
         aluminium_track_mm: 5.0,
         abrasive_track_mm: 100.0,
-        ..TestProgram::paper(1.2, 100.0, model.top_length(), 0.35, 1.0)
+        area_mm: model.top_length(),
+        ..treadwear::config::defaults::program(&treadwear::config::defaults::RIG, 1.2, 100.0, 1.0)
     };
     let steps = program.steps();
     let sandpaper = steps.len() - 1;

@@ -15,7 +15,7 @@
 //! analytic pre-conditioned outline of `synth::shape` (30 x 11.245 mm, seed 1).
 
 use crate::error::{Error, Result};
-use crate::fe::{Model, TestProgram};
+use crate::fe::Model;
 use crate::geometry::Contour;
 use crate::material::{Viscoelastic, Yeoh};
 use crate::mesh::{mesh_contour, MeshParams, QuadMesh};
@@ -81,7 +81,12 @@ pub const END_BAND_MM: f64 = 3.0;
 pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> Result<RunFigures> {
     let mat = Viscoelastic::paper();
     let model = Model::block(mesh, &mat)?;
-    let program = TestProgram::paper(p, v, model.top_length(), mu_alu, mu_sp);
+    let rig = crate::config::Rig {
+        mu_aluminium: mu_alu,
+        ..crate::config::defaults::RIG
+    };
+    let mut program = crate::config::defaults::program(&rig, p, v, mu_sp);
+    program.area_mm = model.top_length();
     let (sim, wall_s) = crate::pipeline::simulate::run_without_frames(&model, &program.steps())?;
     let t_end = sim.state.time_s;
     let t_sp = 200.0 / v;
@@ -149,8 +154,9 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let mu_alu = campaign
         .as_ref()
-        .map(|c| c.rig.mu_aluminium)
-        .unwrap_or(0.35);
+        .map_or(crate::config::defaults::RIG.mu_aluminium, |c| {
+            c.rig.mu_aluminium
+        });
     println!(
         "treadwear bench fe (μ_sp from {}; release build, one thread)",
         if campaign.is_some() {

@@ -46,9 +46,3 @@ pub enum FeError {
         reason: String,
     },
 }
-
-impl From<FeError> for crate::Error {
-    fn from(e: FeError) -> Self {
-        crate::Error::stage("fe", e)
-    }
-}

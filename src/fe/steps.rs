@@ -118,33 +118,6 @@ pub const STEP_NAMES: [&str; 5] = [
 ];
 
 impl TestProgram {
-    /// The program of Table 4 at pressure p, velocity v, loaded length A and
-    /// the two friction coefficients, with the rig of the paper: lift 1 mm in
-    /// 10⁻² s, loading in 1 s, acceleration 49 050 mm/s² (5 g), aluminium
-    /// track 100 mm, abrasive track 200 mm, μ transition over 1 mm.
-    pub fn paper(
-        pressure_mpa: f64,
-        velocity_mm_s: f64,
-        area_mm: f64,
-        mu_alu: f64,
-        mu_sp: f64,
-    ) -> Self {
-        TestProgram {
-            pressure_mpa,
-            velocity_mm_s,
-            area_mm,
-            lift_mm: 1.0,
-            contact_dt_s: 1e-2,
-            loading_dt_s: 1.0,
-            acceleration_mm_s2: 49050.0,
-            mu_alu,
-            mu_sp,
-            aluminium_track_mm: 100.0,
-            abrasive_track_mm: 200.0,
-            mu_transition_mm: 1.0,
-        }
-    }
-
     /// The five steps of Table 4. Speeds and the acceleration are positive:
     /// the counter surface moves along the sliding direction (leading ->
     /// trailing; d·x with the d of the mesh, Table 4's −x for the paper's
@@ -214,7 +187,10 @@ mod tests {
 
     #[test]
     fn table4_durations_and_track_lengths() {
-        let p = TestProgram::paper(1.2, 100.0, 30.0, 0.35, 1.0);
+        let p = TestProgram {
+            area_mm: 30.0,
+            ..crate::config::defaults::program(&crate::config::defaults::RIG, 1.2, 100.0, 1.0)
+        };
         let s = p.steps();
         assert_eq!(s.len(), 5);
         // ramp + aluminium = L_alu, sand paper = L_sp
