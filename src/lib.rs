@@ -13,6 +13,7 @@
 pub mod config;
 pub mod error;
 pub mod io;
+pub mod polygon;
 
 pub mod compare;
 pub mod fe;

@@ -45,22 +45,6 @@ pub struct Args {
     pub lens: crate::photo::align::LensMode,
 }
 
-fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > p[1]) != (b[1] > p[1])
-            && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]
-        {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
-}
-
 /// Grid points (every `step` px) inside a pixel polygon.
 pub fn region_points(poly: &[[f64; 2]], step: f64) -> Vec<[f64; 2]> {
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
@@ -75,7 +59,7 @@ pub fn region_points(poly: &[[f64; 2]], step: f64) -> Vec<[f64; 2]> {
     while y <= y1 {
         let mut x = x0;
         while x <= x1 {
-            if point_in_polygon([x, y], poly) {
+            if crate::polygon::point_in_polygon([x, y], poly) {
                 out.push([x, y]);
             }
             x += step;

@@ -29,6 +29,7 @@
 //! `y_bottom(x)` the lowest crossing of the vertical line at x with the contour.
 
 use crate::geometry::Contour;
+use crate::polygon::signed_area;
 
 /// Settings of [`photo_wear`]; defaults are the paper's block (w = 20 mm,
 /// rho = 1.12e-3 g/mm^3).
@@ -124,17 +125,6 @@ pub fn clip_below(points: &[[f64; 2]], y_cut: f64) -> Vec<[f64; 2]> {
     out
 }
 
-fn shoelace(points: &[[f64; 2]]) -> f64 {
-    let n = points.len();
-    let mut a = 0.0;
-    for i in 0..n {
-        let p = points[i];
-        let q = points[(i + 1) % n];
-        a += p[0] * q[1] - q[0] * p[1];
-    }
-    0.5 * a
-}
-
 /// Lowest crossing `y_bottom(x)` of the vertical lines at `xs` with the
 /// closed polyline (NaN where the line misses it). Edges are half-open in x
 /// so a vertex is counted once.
@@ -227,8 +217,8 @@ pub fn photo_wear(
         });
     }
     let y_cut = bb[1] + params.band_fraction * (bb[3] - bb[1]);
-    let area_b = shoelace(&clip_below(&before.points, y_cut)).abs();
-    let area_a = shoelace(&clip_below(&after.points, y_cut)).abs();
+    let area_b = signed_area(&clip_below(&before.points, y_cut)).abs();
+    let area_a = signed_area(&clip_below(&after.points, y_cut)).abs();
     let area = area_b - area_a;
 
     let n = ((x1 - x0) / params.profile_step_mm).floor() as usize + 1;
@@ -352,7 +342,7 @@ mod tests {
     #[test]
     fn clip_and_bottom_curve_of_a_square() {
         let sq = [[0.0, -2.0], [2.0, -2.0], [2.0, 0.0], [0.0, 0.0]];
-        assert!((shoelace(&clip_below(&sq, -0.5)) - 3.0).abs() < 1e-12);
+        assert!((signed_area(&clip_below(&sq, -0.5)) - 3.0).abs() < 1e-12);
         let y = bottom_curve(&sq, &[-1.0, 0.0, 1.0, 2.5]);
         assert!(y[0].is_nan() && y[3].is_nan());
         assert_eq!(y[1], -2.0);

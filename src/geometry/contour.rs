@@ -25,14 +25,7 @@ impl Contour {
 
     /// Signed area by the shoelace formula (positive for counter-clockwise).
     pub fn signed_area(&self) -> f64 {
-        let n = self.points.len();
-        let mut a = 0.0;
-        for i in 0..n {
-            let p = self.points[i];
-            let q = self.points[(i + 1) % n];
-            a += p[0] * q[1] - q[0] * p[1];
-        }
-        0.5 * a
+        crate::polygon::signed_area(&self.points)
     }
 
     /// Enclosed area in mm^2.

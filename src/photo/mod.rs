@@ -90,35 +90,9 @@ impl PixelContour {
 }
 
 /// Shoelace signed area of a closed polyline in image coordinates
-/// `(column, row)` (positive for clockwise-in-world).
-pub(crate) fn signed_area_image(p: &[[f64; 2]]) -> f64 {
-    let n = p.len();
-    let mut a = 0.0;
-    for i in 0..n {
-        let q = p[i];
-        let s = p[(i + 1) % n];
-        a += q[0] * s[1] - s[0] * q[1];
-    }
-    0.5 * a
-}
-
-/// Even-odd point-in-polygon test.
-pub(crate) fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    let mut j = n.wrapping_sub(1);
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
+/// `(column, row)` (positive for clockwise-in-world), and the even-odd
+/// point-in-polygon test: [`crate::polygon`].
+pub(crate) use crate::polygon::{point_in_polygon, signed_area as signed_area_image};
 
 /// Which photo -> contour chain to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -533,36 +533,9 @@ pub fn block_shapes(p: &ShapeParams) -> Result<BlockShapes> {
     })
 }
 
-/// Shoelace area of a closed polygon (positive if counter-clockwise).
-pub fn polygon_area(p: &[[f64; 2]]) -> f64 {
-    let n = p.len();
-    (0..n)
-        .map(|i| {
-            let a = p[i];
-            let b = p[(i + 1) % n];
-            a[0] * b[1] - b[0] * a[1]
-        })
-        .sum::<f64>()
-        * 0.5
-}
-
-/// Even-odd point-in-polygon test.
-pub fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-        j = i;
-    }
-    inside
-}
+/// Shoelace area of a closed polygon (positive if counter-clockwise) and
+/// the even-odd point-in-polygon test: [`crate::polygon`].
+pub use crate::polygon::{point_in_polygon, signed_area as polygon_area};
 
 /// Unsigned distance from `p` to the closed polyline `poly`.
 pub fn distance_to_polyline(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
