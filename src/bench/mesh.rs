@@ -305,11 +305,29 @@ impl Worst {
     }
 }
 
-/// Run the benchmark.
-pub fn run(args: &Args) -> Result<()> {
-    let r = args.repeats.max(1);
-    println!("treadwear bench mesh (release build, median of {r} runs)");
-    println!();
+/// Timing of the 54 x 19 (1026-element) meshes over all contours, ms.
+struct Timing1026 {
+    /// Slowest median.
+    worst: f64,
+    /// Fastest single run.
+    best: f64,
+    /// Slowest on-CPU median.
+    worst_cpu: f64,
+}
+
+impl Timing1026 {
+    fn add(&mut self, median: f64, min: f64, cpu: f64) {
+        self.worst = self.worst.max(median);
+        self.best = self.best.min(min);
+        self.worst_cpu = self.worst_cpu.max(cpu);
+    }
+}
+
+/// Mesh densities of every contour: the paper's 25 x 9, 32 x 8 and 54 x 19.
+const DENSITIES: [(usize, usize); 3] = [(25, 9), (32, 8), (54, 19)];
+
+/// The unworn block: rectangle and extrusion.
+fn unworn_block(r: usize) -> Result<()> {
     println!("unworn block 30 x 11.245 mm");
     let (t_rect, q) = time_ms(r, || QuadMesh::rectangle(30.0, 11.245, 25, 9));
     let (t_ext, hx) = time_ms(r, || extrude(&q, 20.0, 20));
@@ -323,89 +341,163 @@ pub fn run(args: &Args) -> Result<()> {
         hx.volume(),
         30.0 * 11.245 * 20.0
     );
-    let params = MeshParams::default();
-    let (mut worst_1026, mut best_1026) = (0.0_f64, f64::INFINITY);
-    let mut worst_cpu_1026 = 0.0_f64;
-    let mut worst = [Worst::new(), Worst::new(), Worst::new()];
-    let densities = [(25, 9), (32, 8), (54, 19)];
-    for (name, c) in bench_contours() {
-        println!();
-        let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(&c, &params.smoothing));
-        let fit = fit?;
+    Ok(())
+}
+
+/// One analytic contour: spline fit and a table row per density.
+fn analytic_contour(
+    r: usize,
+    name: &str,
+    c: &Contour,
+    params: &MeshParams,
+    worst: &mut [Worst; 3],
+    timing: &mut Timing1026,
+) -> Result<()> {
+    let (t_fit, fit) = time_ms(r, || fit_smoothing_spline(c, &params.smoothing));
+    let fit = fit?;
+    println!(
+        "{name}: {} points, {} knot spans, sigma {:.4} mm, s = {:.4} mm^2",
+        c.points.len(),
+        fit.knots,
+        fit.sigma_mm,
+        fit.smoothing
+    );
+    println!(
+        "  spline fit {:.2} ms; deviation from the contour: max {:.4} mm, RMS {:.4} mm; spline area {:.3} mm^2 (contour polygon {:.3})",
+        t_fit,
+        fit.max_dev_mm,
+        fit.rms_dev_mm,
+        fit.spline.signed_area(),
+        c.area()
+    );
+    println!(
+        "  {:>9} {:>9} {:>8} {:>8} {:>7} {:>11} {:>11} {:>10} {:>10}",
+        "nx x ny",
+        "elements",
+        "mesh ms",
+        "min SJ",
+        "max AR",
+        "angles deg",
+        "bnd dev mm",
+        "area err",
+        "tiling"
+    );
+    for (k, &(nx, ny)) in DENSITIES.iter().enumerate() {
+        let sp = SeedParams::counts(nx, ny);
+        let (t_mesh, t_min, t_cpu, res) = time_ms_cpu(r, || {
+            let seed = seed_edges(&fit.spline, &sp)?;
+            let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+            Ok::<_, crate::Error>(m)
+        });
+        let m = res?;
+        if nx == 54 {
+            timing.add(t_mesh, t_min, t_cpu);
+        }
+        let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+        worst[k].add(name, &m, &b);
         println!(
-            "{name}: {} points, {} knot spans, sigma {:.4} mm, s = {:.4} mm^2",
-            c.points.len(),
-            fit.knots,
-            fit.sigma_mm,
-            fit.smoothing
+            "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
+            format!("{nx} x {ny}"),
+            m.mesh.elements.len(),
+            t_mesh,
+            m.quality.min_scaled_jacobian,
+            m.quality.max_aspect_ratio,
+            m.quality.min_angle_deg,
+            m.quality.max_angle_deg,
+            b.max_node_dev_mm,
+            100.0 * b.area_rel_error,
+            b.tiling_error
         );
-        println!(
-            "  spline fit {:.2} ms; deviation from the contour: max {:.4} mm, RMS {:.4} mm; spline area {:.3} mm^2 (contour polygon {:.3})",
-            t_fit,
-            fit.max_dev_mm,
-            fit.rms_dev_mm,
-            fit.spline.signed_area(),
-            c.area()
-        );
-        println!(
-            "  {:>9} {:>9} {:>8} {:>8} {:>7} {:>11} {:>11} {:>10} {:>10}",
-            "nx x ny",
-            "elements",
-            "mesh ms",
-            "min SJ",
-            "max AR",
-            "angles deg",
-            "bnd dev mm",
-            "area err",
-            "tiling"
-        );
-        for (k, &(nx, ny)) in densities.iter().enumerate() {
-            let sp = SeedParams::counts(nx, ny);
-            let (t_mesh, t_min, t_cpu, res) = time_ms_cpu(r, || {
-                let seed = seed_edges(&fit.spline, &sp)?;
-                let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
-                Ok::<_, crate::Error>(m)
-            });
-            let m = res?;
-            worst_1026 = if nx == 54 {
-                worst_cpu_1026 = worst_cpu_1026.max(t_cpu);
-                worst_1026.max(t_mesh)
-            } else {
-                worst_1026
-            };
-            best_1026 = if nx == 54 {
-                best_1026.min(t_min)
-            } else {
-                best_1026
-            };
-            let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
-            worst[k].add(&name, &m, &b);
+        if (nx, ny) == (32, 8) {
+            let (t_ext, h) = time_ms(r, || extrude(&m.mesh, 20.0, 20));
+            let h = h?;
             println!(
-                "  {:>9} {:>9} {:>8.3} {:>8.3} {:>7.3} {:>5.1}..{:<5.1} {:>11.1e} {:>+9.4}% {:>10.1e}",
-                format!("{nx} x {ny}"),
-                m.mesh.elements.len(),
-                t_mesh,
-                m.quality.min_scaled_jacobian,
-                m.quality.max_aspect_ratio,
-                m.quality.min_angle_deg,
-                m.quality.max_angle_deg,
-                b.max_node_dev_mm,
-                100.0 * b.area_rel_error,
-                b.tiling_error
+                "  {:>9} extruded 20 x 1 mm: {} hexahedra in {:.3} ms, volume {:.2} mm^3 = 20 x area {:.2}",
+                "",
+                h.elements.len(),
+                t_ext,
+                h.volume(),
+                20.0 * m.mesh.area()
             );
-            if (nx, ny) == (32, 8) {
-                let (t_ext, h) = time_ms(r, || extrude(&m.mesh, 20.0, 20));
-                let h = h?;
-                println!(
-                    "  {:>9} extruded 20 x 1 mm: {} hexahedra in {:.3} ms, volume {:.2} mm^3 = 20 x area {:.2}",
-                    "",
-                    h.elements.len(),
-                    t_ext,
-                    h.volume(),
-                    20.0 * m.mesh.area()
-                );
+        }
+    }
+    Ok(())
+}
+
+/// One generated contour: one table row over the densities.
+fn generated_contour(
+    r: usize,
+    name: &str,
+    c: &Contour,
+    params: &MeshParams,
+    worst: &mut [Worst; 3],
+    timing: &mut Timing1026,
+) -> Result<()> {
+    let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(c, &params.smoothing));
+    let fit = fit?;
+    let mut row = Vec::new();
+    let mut t1026 = 0.0;
+    let mut bnd: f64 = 0.0;
+    for (k, &(nx, ny)) in DENSITIES.iter().enumerate() {
+        let sp = SeedParams::counts(nx, ny);
+        let reps = if nx == 54 { r } else { 1 };
+        let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
+            let seed = seed_edges(&fit.spline, &sp)?;
+            let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
+            Ok::<_, crate::Error>(m)
+        });
+        match res {
+            Ok(m) => {
+                let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
+                worst[k].add(name, &m, &b);
+                bnd = bnd.max(b.max_node_dev_mm);
+                row.push(format!(
+                    "{:>6.3} {:>+8.4}%",
+                    m.quality.min_scaled_jacobian,
+                    100.0 * b.area_rel_error
+                ));
+            }
+            Err(e) => {
+                worst[k].failed += 1;
+                row.push(format!("FAILED: {e}"))
             }
         }
+        if nx == 54 {
+            t1026 = t;
+            timing.add(t, tmin, tcpu);
+        }
+    }
+    println!(
+        "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
+        name,
+        c.points.len(),
+        t_fit,
+        fit.max_dev_mm,
+        row[0],
+        row[1],
+        row[2],
+        t1026,
+        bnd
+    );
+    Ok(())
+}
+
+/// Run the benchmark.
+pub fn run(args: &Args) -> Result<()> {
+    let r = args.repeats.max(1);
+    println!("treadwear bench mesh (release build, median of {r} runs)");
+    println!();
+    unworn_block(r)?;
+    let params = MeshParams::default();
+    let mut timing = Timing1026 {
+        worst: 0.0,
+        best: f64::INFINITY,
+        worst_cpu: 0.0,
+    };
+    let mut worst = [Worst::new(), Worst::new(), Worst::new()];
+    for (name, c) in bench_contours() {
+        println!();
+        analytic_contour(r, &name, &c, &params, &mut worst, &mut timing)?;
     }
     let truth: Vec<(String, Contour)> = synth_contours()?
         .into_iter()
@@ -436,59 +528,12 @@ pub fn run(args: &Args) -> Result<()> {
             "bnd dev"
         );
         for (name, c) in list {
-            let (t_fit, fit) = time_ms(r.min(5), || fit_smoothing_spline(&c, &params.smoothing));
-            let fit = fit?;
-            let mut row = Vec::new();
-            let mut t1026 = 0.0;
-            let mut bnd: f64 = 0.0;
-            for (k, &(nx, ny)) in densities.iter().enumerate() {
-                let sp = SeedParams::counts(nx, ny);
-                let reps = if nx == 54 { r } else { 1 };
-                let (t, tmin, tcpu, res) = time_ms_cpu(reps, || {
-                    let seed = seed_edges(&fit.spline, &sp)?;
-                    let m = structured_mesh(&fit.spline, &seed, &params.structured)?;
-                    Ok::<_, crate::Error>(m)
-                });
-                match res {
-                    Ok(m) => {
-                        let b = boundary_fit(&fit.spline, &m.seed, &m.mesh);
-                        worst[k].add(&name, &m, &b);
-                        bnd = bnd.max(b.max_node_dev_mm);
-                        row.push(format!(
-                            "{:>6.3} {:>+8.4}%",
-                            m.quality.min_scaled_jacobian,
-                            100.0 * b.area_rel_error
-                        ));
-                    }
-                    Err(e) => {
-                        worst[k].failed += 1;
-                        row.push(format!("FAILED: {e}"))
-                    }
-                }
-                if nx == 54 {
-                    t1026 = t;
-                    worst_1026 = worst_1026.max(t);
-                    worst_cpu_1026 = worst_cpu_1026.max(tcpu);
-                    best_1026 = best_1026.min(tmin);
-                }
-            }
-            println!(
-                "  {:<22} {:>6} {:>7.2} {:>8.4} | {} | {} | {} {:>7.3} | {:>9.1e}",
-                name,
-                c.points.len(),
-                t_fit,
-                fit.max_dev_mm,
-                row[0],
-                row[1],
-                row[2],
-                t1026,
-                bnd
-            );
+            generated_contour(r, &name, &c, &params, &mut worst, &mut timing)?;
         }
     }
     println!();
     println!("all contours (3 analytic + {n_generated} generated), per density:");
-    for (w, (nx, ny)) in worst.iter().zip(densities) {
+    for (w, (nx, ny)) in worst.iter().zip(DENSITIES) {
         println!(
             "  {nx} x {ny}: {} valid, {} failed; min SJ {:.3}; boundary nodes <= {:.1e} mm from the spline; top nodes |y| <= {:.1e} mm; worst area error {:+.4}% ({})",
             w.meshed, w.failed, w.min_sj, w.max_bnd, w.max_top_y, 100.0 * w.area, w.area_case
@@ -496,7 +541,10 @@ pub fn run(args: &Args) -> Result<()> {
     }
     println!();
     println!(
-        "meshing 1026 elements: median {worst_1026:.3} ms on the slowest contour (on-CPU median {worst_cpu_1026:.3} ms), fastest single run {best_1026:.3} ms (machine: {} cores, load average {})",
+        "meshing 1026 elements: median {:.3} ms on the slowest contour (on-CPU median {:.3} ms), fastest single run {:.3} ms (machine: {} cores, load average {})",
+        timing.worst,
+        timing.worst_cpu,
+        timing.best,
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         std::fs::read_to_string("/proc/loadavg")
             .ok()

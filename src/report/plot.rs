@@ -169,6 +169,62 @@ fn nice_step(raw: f64) -> f64 {
 }
 
 impl Plot {
+    /// The legend, top-left inside the frame whose top-left corner is
+    /// `(ml, mt)`.
+    fn legend(&self, s: &mut String, ml: f64, mt: f64) {
+        let lh = 16.0;
+        let lw = 12.0
+            + 7.0
+                * self
+                    .series
+                    .iter()
+                    .map(|s| s.label.chars().count())
+                    .max()
+                    .unwrap_or(0) as f64
+            + 30.0;
+        let _ = writeln!(
+            s,
+            r##"<rect x="{:.2}" y="{:.2}" width="{lw:.2}" height="{:.2}" fill="white" fill-opacity="0.85" stroke="#999"/>"##,
+            ml + 8.0,
+            mt + 8.0,
+            lh * self.series.len() as f64 + 8.0
+        );
+        for (i, ser) in self.series.iter().enumerate() {
+            let y = mt + 8.0 + 4.0 + lh * (i as f64 + 0.5);
+            let x0 = ml + 14.0;
+            match ser.style {
+                Style::Markers => {
+                    let _ = writeln!(
+                        s,
+                        r#"<circle cx="{:.2}" cy="{y:.2}" r="3" fill="none" stroke="{}" stroke-width="1.3"/>"#,
+                        x0 + 10.0,
+                        ser.color
+                    );
+                }
+                _ => {
+                    let dash = if ser.style == Style::Dashed {
+                        r#" stroke-dasharray="6 4""#
+                    } else {
+                        ""
+                    };
+                    let _ = writeln!(
+                        s,
+                        r#"<line x1="{x0:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="{}" stroke-width="1.8"{dash}/>"#,
+                        x0 + 20.0,
+                        ser.color
+                    );
+                }
+            }
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.2}" y="{:.2}">{}</text>"#,
+                x0 + 26.0,
+                y + 4.0,
+                esc(&ser.label)
+            );
+        }
+    }
+
     /// Render as an SVG document of `width` x `height` pixels.
     pub fn to_svg(&self, width: f64, height: f64) -> String {
         let (ml, mr, mt, mb) = (70.0, 20.0, 40.0, 55.0);
@@ -289,58 +345,7 @@ impl Plot {
                 }
             }
         }
-        // Legend, top-left inside the frame.
-        let lh = 16.0;
-        let lw = 12.0
-            + 7.0
-                * self
-                    .series
-                    .iter()
-                    .map(|s| s.label.chars().count())
-                    .max()
-                    .unwrap_or(0) as f64
-            + 30.0;
-        let _ = writeln!(
-            s,
-            r##"<rect x="{:.2}" y="{:.2}" width="{lw:.2}" height="{:.2}" fill="white" fill-opacity="0.85" stroke="#999"/>"##,
-            ml + 8.0,
-            mt + 8.0,
-            lh * self.series.len() as f64 + 8.0
-        );
-        for (i, ser) in self.series.iter().enumerate() {
-            let y = mt + 8.0 + 4.0 + lh * (i as f64 + 0.5);
-            let x0 = ml + 14.0;
-            match ser.style {
-                Style::Markers => {
-                    let _ = writeln!(
-                        s,
-                        r#"<circle cx="{:.2}" cy="{y:.2}" r="3" fill="none" stroke="{}" stroke-width="1.3"/>"#,
-                        x0 + 10.0,
-                        ser.color
-                    );
-                }
-                _ => {
-                    let dash = if ser.style == Style::Dashed {
-                        r#" stroke-dasharray="6 4""#
-                    } else {
-                        ""
-                    };
-                    let _ = writeln!(
-                        s,
-                        r#"<line x1="{x0:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="{}" stroke-width="1.8"{dash}/>"#,
-                        x0 + 20.0,
-                        ser.color
-                    );
-                }
-            }
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.2}" y="{:.2}">{}</text>"#,
-                x0 + 26.0,
-                y + 4.0,
-                esc(&ser.label)
-            );
-        }
+        self.legend(&mut s, ml, mt);
         s.push_str("</svg>\n");
         s
     }
