@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use treadwear::bench::mesh::{preconditioned_block, BlockShape};
-use treadwear::pipeline::mesh::write_contour_csv;
+use treadwear::io::write_contour_csv;
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("tw-cli-mesh-{}-{name}", std::process::id()));
@@ -35,7 +35,7 @@ fn contour_and_block_to_mesh_files() {
     let csv = dir.join("contour.csv");
     std::fs::write(
         &csv,
-        write_contour_csv(&preconditioned_block(&BlockShape::default()).0),
+        write_contour_csv(&preconditioned_block(&BlockShape::default()).0, None),
     )
     .unwrap();
     let out = dir.join("m2");
@@ -115,7 +115,7 @@ fn contour_and_block_to_mesh_files() {
 #[test]
 fn bad_input_exits_2_and_writes_nothing() {
     let dir = tmp("bad");
-    let good = write_contour_csv(&preconditioned_block(&BlockShape::default()).0);
+    let good = write_contour_csv(&preconditioned_block(&BlockShape::default()).0, None);
     let mut lines: Vec<String> = good.lines().map(String::from).collect();
     let nan = {
         let mut l = lines.clone();

@@ -2,10 +2,12 @@
 //! (atomic) output folders, JSON/TOML helpers. Stages never touch files; the
 //! pipeline uses these.
 
+mod contour;
 mod csv;
 mod image;
 mod outdir;
 
+pub use contour::{parse_contour_csv, read_contour_csv, write_contour_csv};
 pub use csv::{read_csv, CsvTable};
 pub use image::{png_bytes, read_photo};
 pub use outdir::OutDir;

@@ -66,11 +66,7 @@ fn check_length(photo: &Path, length_mm: f64) -> Result<()> {
 /// `contour.csv`: header `x_mm,y_mm`, one closed counter-clockwise polyline
 /// (first point not repeated).
 pub fn contour_csv(run: &ContourRun) -> String {
-    let mut s = String::from("x_mm,y_mm\n");
-    for p in &run.scaled.contour.points {
-        s.push_str(&format!("{:.6},{:.6}\n", p[0], p[1]));
-    }
-    s
+    crate::io::write_contour_csv(&run.scaled.contour, Some(6))
 }
 
 /// `contour.json`: `px_per_mm`, `top_y_px`, `method`, `stage_wall_s`

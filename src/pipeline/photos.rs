@@ -449,11 +449,7 @@ impl AlignmentJson {
 
 /// CSV text of a contour, header `x_mm,y_mm`.
 pub fn contour_csv(c: &Contour) -> String {
-    let mut s = String::from("x_mm,y_mm\n");
-    for p in &c.points {
-        s.push_str(&format!("{:.6},{:.6}\n", p[0], p[1]));
-    }
-    s
+    crate::io::write_contour_csv(c, Some(6))
 }
 
 /// CSV text of the wear profile, header `x_mm,wear_mm`.
