@@ -238,11 +238,7 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
         // the LEADING set of the mesh file lies on the named side
         let inp = std::fs::read_to_string(mesh_dir.join("mesh.inp")).unwrap();
         let mesh = treadwear::mesh::read_inp(&inp, &mesh_dir.join("mesh.inp")).unwrap();
-        assert_eq!(
-            treadwear::pipeline::simulate::leading_side(&mesh).map(|s| s.name()),
-            Some(side),
-            "{name}"
-        );
+        assert_eq!(mesh.leading_side().map(|s| s.name()), Some(side), "{name}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

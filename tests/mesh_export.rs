@@ -9,7 +9,7 @@ use std::process::Command;
 use treadwear::bench::mesh::{preconditioned_block, BlockShape};
 use treadwear::mesh::{
     extrude, mesh_contour, read_inp, read_inp_hex, write_inp, write_inp_hex, write_msh,
-    write_msh_hex, write_vtu, write_vtu_hex, HexMesh, MeshParams, QuadMesh,
+    write_msh_hex, write_vtu, write_vtu_hex, Grid, HexMesh, MeshParams, NodeSets, QuadMesh,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -97,7 +97,7 @@ fn check_meshio(
     n_cells: usize,
     cell: &str,
     face: &str,
-    sets: &BTreeMap<String, Vec<usize>>,
+    sets: &NodeSets,
     faces: &BTreeMap<String, usize>,
 ) {
     std::fs::write(dir.join("mesh.vtu"), vtu).unwrap();
@@ -105,8 +105,8 @@ fn check_meshio(
     let v = meshio_read(&dir.join("mesh.vtu"));
     assert_eq!(v["points"], n_nodes);
     assert_eq!(v["cells"][cell], n_cells);
-    for (name, set) in sets {
-        assert_eq!(v["point_data"][name.as_str()], set.len(), "vtu set {name}");
+    for (name, set) in sets.iter() {
+        assert_eq!(v["point_data"][name], set.len(), "vtu set {name}");
     }
     let g = meshio_read(&dir.join("mesh.msh"));
     assert_eq!(g["points"], n_nodes);
@@ -117,7 +117,11 @@ fn check_meshio(
     for (name, count) in faces {
         let up = name.to_uppercase();
         assert_eq!(g["cell_sets"][up.as_str()], *count, "msh group {up}");
-        assert_eq!(nodes_of(&g, &up), sets[name], "msh group {up} nodes");
+        assert_eq!(
+            nodes_of(&g, &up),
+            sets[name.as_str()],
+            "msh group {up} nodes"
+        );
     }
     // free = nodes of FREE minus nodes of TOP.
     let top = nodes_of(&g, "TOP");
@@ -199,6 +203,69 @@ fn inp_round_trip_of_a_contour_mesh() {
     for line in write_inp(&q).lines().filter(|l| !l.starts_with('*')) {
         assert!(line.split(',').all(|f| f.trim().len() <= 20), "{line}");
     }
+}
+
+/// Goal: the typed node sets (top, bottom, leading, trailing, free; 3D
+/// also front, back) and the structured grid size survive a `.inp` round
+/// trip, with the leading edge on either side (the sliding direction the
+/// mesh carries), and a grid line that contradicts the counts is an error
+/// naming the line. Reference: the written mesh. Tolerance: exact sets and
+/// grid, coordinates to 1e-13 relative.
+#[test]
+fn inp_round_trip_keeps_typed_sets_grid_and_leading_side() {
+    let q = contour_mesh();
+    assert_eq!(q.grid, Some(Grid { nx: 32, ny: 8 }));
+    let mut turned = q.clone();
+    assert!(turned.orient(treadwear::geometry::orient::Side::MaxX));
+    for m in [&q, &turned] {
+        let text = write_inp(m);
+        assert!(
+            text.contains("\n** grid: nx = 32, ny = 8\n"),
+            "{}",
+            &text[..300]
+        );
+        let back = read_inp(&text, Path::new("mesh.inp")).unwrap();
+        assert_eq!(back.grid, m.grid);
+        assert_eq!(back.node_sets, m.node_sets);
+        assert_eq!(back.leading_side(), m.leading_side());
+        for (set, len) in [("top", 33), ("bottom", 33), ("leading", 9), ("trailing", 9)] {
+            assert_eq!(
+                back.node_sets.get(set).map(<[usize]>::len),
+                Some(len),
+                "{set}"
+            );
+        }
+        assert_eq!(back.node_sets.free.len(), 33 + 2 * 7);
+        assert!(back.node_sets.other.is_empty() && back.node_sets.front.is_empty());
+    }
+    let h: HexMesh = extrude(&turned, 20.0, 4).unwrap();
+    let text = write_inp_hex(&h);
+    assert!(text.contains("\n** grid: nx = 32, ny = 8, nz = 4\n"));
+    let hb = read_inp_hex(&text, Path::new("h.inp")).unwrap();
+    assert_eq!(
+        (hb.grid, hb.layers),
+        (Some(Grid { nx: 32, ny: 8 }), Some(4))
+    );
+    assert_eq!(hb.node_sets, h.node_sets);
+    assert_eq!(hb.node_sets.front.len(), 33 * 9);
+    // An unstructured mesh has no grid line and reads back without a grid.
+    let mut u = q.clone();
+    u.grid = None;
+    let back = read_inp(&write_inp(&u), Path::new("u.inp")).unwrap();
+    assert_eq!((back.grid, &back.node_sets), (None, &u.node_sets));
+    // A grid line that does not match the counts names the file and line.
+    let bad = write_inp(&q).replace("nx = 32, ny = 8", "nx = 31, ny = 8");
+    let e = read_inp(&bad, Path::new("b.inp")).unwrap_err().to_string();
+    assert!(e.starts_with("b.inp:3:") && e.contains("nx = 31"), "{e}");
+    let bad = write_inp(&q).replace("nx = 32, ny = 8", "nx = many");
+    let e = read_inp(&bad, Path::new("b.inp")).unwrap_err().to_string();
+    assert!(e.starts_with("b.inp:3:") && e.contains("many"), "{e}");
+    // Named sets other than the typed ones are kept by name.
+    let mut extra = q.clone();
+    extra.node_sets.insert("probe".into(), vec![5, 1]);
+    let back = read_inp(&write_inp(&extra), Path::new("e.inp")).unwrap();
+    assert_eq!(back.node_set("probe"), Some(&[1, 5][..]));
+    assert_eq!(back.node_sets, extra.node_sets);
 }
 
 /// Run ccx on `mesh.inp` + a deck: linear elastic rubber, TOP fixed, BOTTOM

@@ -291,7 +291,7 @@ pub fn run(args: &Args) -> Result<()> {
         "mesh", "leading", "surface", "F_N lead 3mm", "F_N trail 3mm", "in contact"
     );
     for (name, mesh, d, fl, ft, c) in &direction_rows {
-        let side = match crate::pipeline::simulate::leading_side(mesh) {
+        let side = match mesh.leading_side() {
             Some(s) => s.name(),
             None => "-",
         };

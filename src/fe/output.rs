@@ -1,7 +1,7 @@
 //! Text outputs of a simulation: VTK XML unstructured grids (`.vtu`) per
 //! frame with a ParaView collection (`.pvd`), and the contact history as CSV.
-//! Pure functions returning strings; the pipeline writes the files. The VTU
-//! writer is a minimal ASCII one (no crate needed for a few hundred nodes).
+//! Pure functions returning strings; the pipeline writes the files. The
+//! frames use the mesh stage's VTU writer.
 
 use super::state::{ContactHistory, Frame};
 use crate::mesh::QuadMesh;
@@ -9,75 +9,34 @@ use std::fmt::Write;
 
 /// One frame as a `.vtu` document: points in the current configuration,
 /// quads (VTK type 9), point data `displacement` (3 components, z = 0) and
-/// `contact_pressure` (MPa).
+/// `contact_pressure` (MPa), written by [`crate::mesh::write_vtu_fields`].
 pub fn frame_vtu(mesh: &QuadMesh, frame: &Frame) -> String {
-    let mut s = String::new();
     let n = mesh.nodes.len();
-    let e = mesh.elements.len();
-    let _ = writeln!(s, r#"<?xml version="1.0"?>"#);
-    let _ = writeln!(
-        s,
-        r#"<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">"#
-    );
-    let _ = writeln!(s, "<UnstructuredGrid>");
-    let _ = writeln!(s, r#"<Piece NumberOfPoints="{n}" NumberOfCells="{e}">"#);
-    let _ = writeln!(s, "<Points>");
-    let _ = writeln!(
-        s,
-        r#"<DataArray type="Float64" NumberOfComponents="3" format="ascii">"#
-    );
-    for (i, p) in mesh.nodes.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "{} {} 0",
-            p[0] + frame.u[2 * i],
-            p[1] + frame.u[2 * i + 1]
-        );
-    }
-    let _ = writeln!(s, "</DataArray>\n</Points>\n<Cells>");
-    let _ = writeln!(
-        s,
-        r#"<DataArray type="Int64" Name="connectivity" format="ascii">"#
-    );
-    for el in &mesh.elements {
-        let _ = writeln!(s, "{} {} {} {}", el[0], el[1], el[2], el[3]);
-    }
-    let _ = writeln!(s, "</DataArray>");
-    let _ = writeln!(
-        s,
-        r#"<DataArray type="Int64" Name="offsets" format="ascii">"#
-    );
-    for k in 0..e {
-        let _ = write!(s, "{} ", 4 * (k + 1));
-    }
-    let _ = writeln!(s, "\n</DataArray>");
-    let _ = writeln!(s, r#"<DataArray type="UInt8" Name="types" format="ascii">"#);
-    for _ in 0..e {
-        s.push_str("9 ");
-    }
-    let _ = writeln!(s, "\n</DataArray>\n</Cells>");
-    let _ = writeln!(
-        s,
-        r#"<PointData Vectors="displacement" Scalars="contact_pressure">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<DataArray type="Float64" Name="displacement" NumberOfComponents="3" format="ascii">"#
-    );
-    for i in 0..n {
-        let _ = writeln!(s, "{} {} 0", frame.u[2 * i], frame.u[2 * i + 1]);
-    }
-    let _ = writeln!(s, "</DataArray>");
-    let _ = writeln!(
-        s,
-        r#"<DataArray type="Float64" Name="contact_pressure" format="ascii">"#
-    );
-    for p in &frame.pressure {
-        let _ = writeln!(s, "{p}");
-    }
-    let _ = writeln!(s, "</DataArray>\n</PointData>");
-    let _ = writeln!(s, "</Piece>\n</UnstructuredGrid>\n</VTKFile>");
-    s
+    let current: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let p = mesh.nodes[i];
+            [p[0] + frame.u[2 * i], p[1] + frame.u[2 * i + 1]]
+        })
+        .collect();
+    let displacement = (0..n)
+        .flat_map(|i| [frame.u[2 * i], frame.u[2 * i + 1], 0.0])
+        .collect();
+    crate::mesh::write_vtu_fields(
+        mesh,
+        &current,
+        &[
+            crate::mesh::PointField {
+                name: "displacement",
+                components: 3,
+                values: displacement,
+            },
+            crate::mesh::PointField {
+                name: "contact_pressure",
+                components: 1,
+                values: frame.pressure.clone(),
+            },
+        ],
+    )
 }
 
 /// The `.pvd` collection for frames written as `frames/frame_NNNN.vtu`.

@@ -357,10 +357,37 @@ pub fn choose(option: LeadingOption, detection: Option<&Orientation>) -> Leading
     }
 }
 
+/// Decide the leading edge of the block with outline `contour`: the one
+/// place where the sliding direction is decided. `auto` measures the contour
+/// ([`detect`]) and takes the more worn end (min x when undecided); an
+/// explicit side is kept, measured only to note a disagreement (a contour
+/// that cannot be measured is then no error).
+pub fn decide(contour: &Contour, option: LeadingOption) -> Result<LeadingChoice, GeometryError> {
+    let d = detect(contour, &OrientParams::default());
+    let d = match option {
+        LeadingOption::Auto => Some(d?),
+        _ => d.ok(),
+    };
+    Ok(choose(option, d.as_ref()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::synth::shape::{block_shapes, ShapeParams};
+
+    /// The generator's pre-conditioned outline of the paper's block (seed 1).
+    fn preconditioned() -> Contour {
+        let shapes = block_shapes(&ShapeParams {
+            length_mm: 30.0,
+            height_mm: 11.245,
+            wear_depth_mm: 0.0,
+            particles: 0,
+            seed: 1,
+        })
+        .unwrap();
+        Contour::new(shapes.before_poly)
+    }
 
     fn mirrored(c: &Contour) -> Contour {
         let b = c.bbox();
@@ -433,15 +460,7 @@ mod tests {
     /// top line is fitted, so a tilt does not read as wear.
     #[test]
     fn a_tilted_photo_keeps_the_decision() {
-        let shapes = block_shapes(&ShapeParams {
-            length_mm: 30.0,
-            height_mm: 11.245,
-            wear_depth_mm: 0.0,
-            particles: 0,
-            seed: 1,
-        })
-        .unwrap();
-        let c = Contour::new(shapes.before_poly);
+        let c = preconditioned();
         let d0 = detect(&c, &OrientParams::default()).unwrap();
         for deg in [-1.0, 1.0] {
             for (c, side) in [(c.clone(), Side::MinX), (mirrored(&c), Side::MaxX)] {
@@ -490,15 +509,7 @@ mod tests {
     /// An explicit --leading that contradicts the contour is kept, with a note.
     #[test]
     fn explicit_choice_against_the_contour_is_kept_with_a_note() {
-        let shapes = block_shapes(&ShapeParams {
-            length_mm: 30.0,
-            height_mm: 11.245,
-            wear_depth_mm: 0.0,
-            particles: 0,
-            seed: 1,
-        })
-        .unwrap();
-        let d = detect(&Contour::new(shapes.before_poly), &OrientParams::default()).unwrap();
+        let d = detect(&preconditioned(), &OrientParams::default()).unwrap();
         let c = choose(LeadingOption::MaxX, Some(&d));
         assert_eq!(c.side, Side::MaxX);
         assert!(

@@ -33,6 +33,13 @@ pub enum MeshError {
         value: String,
         reason: String,
     },
+    /// The mesh carries no sliding direction: its side sets are missing
+    /// (0 nodes) or not on opposite sides.
+    #[error("the mesh has no node sets LEADING and TRAILING on opposite sides ({leading_nodes} and {trailing_nodes} nodes): the counter surface moves from the leading towards the trailing side (`treadwear mesh` writes both)")]
+    NoLeadingSide {
+        leading_nodes: usize,
+        trailing_nodes: usize,
+    },
     /// A mesh file (`.inp`) has a problem at a line (1-based).
     #[error("{}:{line}: {reason}", file.display())]
     Parse {

@@ -6,9 +6,10 @@
 //! (z = 0 at the glued top surface, the block at z < 0). A plane node
 //! `(x, y2)` in layer `k` becomes `(x, k * width / nz, y2)`.
 
+use super::faces::{boundary_faces, faces_in_set};
 use super::quality::HEX_FACES;
+use super::sets::{Grid, NodeSets};
 use super::{MeshError, QuadMesh};
-use std::collections::{BTreeMap, HashMap, HashSet};
 
 /// A mesh of 8-node hexahedra (Abaqus C3D8 / VTK_HEXAHEDRON node order:
 /// nodes 0-3 one face, 4-7 the opposite face, positive volume).
@@ -22,8 +23,12 @@ pub struct HexMesh {
     pub nodes: Vec<[f64; 3]>,
     /// Element connectivity, 0-based.
     pub elements: Vec<[usize; 8]>,
-    /// Named node sets (sorted, 0-based).
-    pub node_sets: BTreeMap<String, Vec<usize>>,
+    /// Node sets (sorted, 0-based).
+    pub node_sets: NodeSets,
+    /// Structured grid of the extruded plane mesh (`None` if unstructured).
+    pub grid: Option<Grid>,
+    /// Element layers through the width (`None` if not known).
+    pub layers: Option<usize>,
 }
 
 impl HexMesh {
@@ -73,50 +78,27 @@ impl HexMesh {
             .sum()
     }
 
-    /// A node set by name.
+    /// A node set by name (`None` when absent).
     pub fn node_set(&self, name: &str) -> Option<&[usize]> {
-        self.node_sets.get(name).map(|v| v.as_slice())
+        self.node_sets.get(name)
+    }
+
+    /// Node ids of local face `f` of element `e` ([`HEX_FACES`]).
+    pub fn face_nodes(&self, e: usize, f: usize) -> [usize; 4] {
+        HEX_FACES[f].map(|i| self.elements[e][i])
     }
 
     /// Boundary faces `(element, local face)`, face `k` = Abaqus `S{k+1}`
     /// ([`HEX_FACES`]); a face is on the boundary when no other element shares it.
     pub fn boundary_faces(&self) -> Vec<(usize, usize)> {
-        let key = |el: &[usize; 8], f: usize| {
-            let mut k = HEX_FACES[f].map(|i| el[i]);
-            k.sort_unstable();
-            k
-        };
-        let mut count: HashMap<[usize; 4], usize> = HashMap::new();
-        for el in &self.elements {
-            for f in 0..6 {
-                *count.entry(key(el, f)).or_default() += 1;
-            }
-        }
-        let mut out = Vec::new();
-        for (e, el) in self.elements.iter().enumerate() {
-            for f in 0..6 {
-                if count[&key(el, f)] == 1 {
-                    out.push((e, f));
-                }
-            }
-        }
-        out
+        boundary_faces(self.elements.len(), 6, |e, f| self.face_nodes(e, f))
     }
 
     /// Face set of a node set: boundary faces with all four nodes in the set.
     pub fn face_set(&self, name: &str) -> Vec<(usize, usize)> {
-        let Some(set) = self.node_sets.get(name) else {
-            return Vec::new();
-        };
-        let member: HashSet<usize> = set.iter().copied().collect();
-        self.boundary_faces()
-            .into_iter()
-            .filter(|&(e, f)| {
-                HEX_FACES[f]
-                    .iter()
-                    .all(|&i| member.contains(&self.elements[e][i]))
-            })
-            .collect()
+        faces_in_set(self.boundary_faces(), self.node_set(name), |e, f| {
+            self.face_nodes(e, f)
+        })
     }
 }
 
@@ -169,23 +151,15 @@ pub fn extrude(mesh: &QuadMesh, width: f64, nz: usize) -> Result<HexMesh, MeshEr
         v.sort_unstable();
         v
     };
-    let mut sets = BTreeMap::new();
-    for name in ["top", "bottom", "leading", "trailing"] {
-        if let Some(s) = mesh.node_sets.get(name) {
-            sets.insert(name.to_string(), layers(s));
-        }
-    }
-    sets.insert("front".to_string(), (0..n2).collect());
-    sets.insert("back".to_string(), (nz * n2..(nz + 1) * n2).collect());
-    let top: HashSet<usize> = sets
-        .get("top")
-        .map(|v| v.iter().copied().collect())
-        .unwrap_or_default();
-    let mut free: Vec<usize> = mesh
-        .node_sets
-        .get("free")
-        .map(|s| layers(s))
-        .unwrap_or_default();
+    let plane = &mesh.node_sets;
+    let mut sets = NodeSets {
+        other: Default::default(),
+        ..plane.map(layers)
+    };
+    sets.front = (0..n2).collect();
+    sets.back = (nz * n2..(nz + 1) * n2).collect();
+    let top: std::collections::HashSet<usize> = sets.top.iter().copied().collect();
+    let mut free = std::mem::take(&mut sets.free);
     free.extend(
         (0..n2)
             .chain(nz * n2..(nz + 1) * n2)
@@ -193,17 +167,20 @@ pub fn extrude(mesh: &QuadMesh, width: f64, nz: usize) -> Result<HexMesh, MeshEr
     );
     free.sort_unstable();
     free.dedup();
-    sets.insert("free".to_string(), free);
+    sets.free = free;
     Ok(HexMesh {
         nodes,
         elements,
         node_sets: sets,
+        grid: mesh.grid,
+        layers: Some(nz),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::HashSet;
 
     #[test]
     fn unworn_block_4500_hexes_positive_volume() {

@@ -1,25 +1,44 @@
 //! Plane quadrilateral meshes.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use super::faces::{boundary_faces, faces_in_set};
+use super::sets::{Grid, NodeSets};
+use crate::geometry::orient::Side;
 
 /// A 2D mesh of 4-node quadrilaterals in mm (world frame: x along the block,
 /// y up, top surface at y = 0). Element nodes are counter-clockwise.
 ///
-/// Node sets used by the solver (names are fixed):
-/// `top` (glued to the mount), `bottom` (contact surface), `leading`,
-/// `trailing` (the two sides), `free` (all boundary nodes not in `top`).
+/// The node sets used by the solver are typed ([`NodeSets`]): `top` (glued
+/// to the mount), `bottom` (contact surface), `leading`, `trailing` (the two
+/// sides), `free` (the contact candidates: all boundary nodes not in `top`).
 /// The leading edge is the side the counter surface reaches first: the FE
-/// solver moves the surface from `leading` towards `trailing`. Meshes are
-/// built with `leading` at min x (our photos); see
-/// [`QuadMesh::swap_leading_trailing`] for blocks photographed the other way.
+/// solver moves the surface from `leading` towards `trailing`, so the mesh
+/// carries the sliding direction ([`QuadMesh::leading_side`]). The mesher
+/// lays `leading` at min x; [`QuadMesh::orient`] puts it on the chosen side.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadMesh {
     /// Node coordinates (x_mm, y_mm).
     pub nodes: Vec<[f64; 2]>,
     /// Element connectivity, counter-clockwise, 0-based node ids.
     pub elements: Vec<[usize; 4]>,
-    /// Named node sets (sorted, 0-based node ids).
-    pub node_sets: BTreeMap<String, Vec<usize>>,
+    /// Node sets (sorted, 0-based node ids).
+    pub node_sets: NodeSets,
+    /// Size of the structured grid the mesh was built on (`None` for an
+    /// unstructured mesh).
+    pub grid: Option<Grid>,
+}
+
+/// Elements of a structured grid, node `(i, j)` at id `j (nx + 1) + i`,
+/// element `(i, j)` at id `j nx + i`, counter-clockwise.
+pub(crate) fn grid_elements(grid: Grid) -> Vec<[usize; 4]> {
+    let Grid { nx, ny } = grid;
+    let id = |i: usize, j: usize| j * (nx + 1) + i;
+    let mut el = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            el.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    el
 }
 
 impl QuadMesh {
@@ -27,47 +46,18 @@ impl QuadMesh {
     /// (the unworn block of Fig. 12a is `rectangle(30.0, 11.245, 25, 9)`).
     pub fn rectangle(l: f64, h: f64, nx: usize, ny: usize) -> Self {
         assert!(nx >= 1 && ny >= 1 && l > 0.0 && h > 0.0);
-        let id = |i: usize, j: usize| j * (nx + 1) + i;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1));
         for j in 0..=ny {
             for i in 0..=nx {
                 nodes.push([l * i as f64 / nx as f64, -h + h * j as f64 / ny as f64]);
             }
         }
-        let mut elements = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                elements.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-            }
-        }
-        let mut sets = BTreeMap::new();
-        sets.insert(
-            "top".to_string(),
-            (0..=nx).map(|i| id(i, ny)).collect::<Vec<_>>(),
-        );
-        sets.insert("bottom".to_string(), (0..=nx).map(|i| id(i, 0)).collect());
-        sets.insert("leading".to_string(), (0..=ny).map(|j| id(0, j)).collect());
-        sets.insert(
-            "trailing".to_string(),
-            (0..=ny).map(|j| id(nx, j)).collect(),
-        );
-        let mut free: Vec<usize> = Vec::new();
-        for i in 0..=nx {
-            free.push(id(i, 0));
-        }
-        for j in 1..ny {
-            free.push(id(0, j));
-            free.push(id(nx, j));
-        }
-        free.sort_unstable();
-        sets.insert("free".to_string(), free);
-        for v in sets.values_mut() {
-            v.sort_unstable();
-        }
+        let grid = Grid { nx, ny };
         QuadMesh {
             nodes,
-            elements,
-            node_sets: sets,
+            elements: grid_elements(grid),
+            node_sets: NodeSets::structured(grid),
+            grid: Some(grid),
         }
     }
 
@@ -83,65 +73,69 @@ impl QuadMesh {
         (0..self.elements.len()).map(|e| self.element_area(e)).sum()
     }
 
-    /// A node set by name.
+    /// A node set by name (`None` when absent).
     pub fn node_set(&self, name: &str) -> Option<&[usize]> {
-        self.node_sets.get(name).map(|v| v.as_slice())
+        self.node_sets.get(name)
     }
 
-    /// Exchange the names of the side node sets `leading` and `trailing`
-    /// (nodes and elements are unchanged). The leading edge is the side the
-    /// counter surface reaches first (README "Conventions"); the FE solver
-    /// moves the surface from `leading` towards `trailing`, so this turns the
-    /// sliding direction of the mesh around. A missing set stays missing
-    /// under the other name.
+    /// Exchange the side node sets `leading` and `trailing` (nodes and
+    /// elements are unchanged). The leading edge is the side the counter
+    /// surface reaches first (README "Conventions"); the FE solver moves the
+    /// surface from `leading` towards `trailing`, so this turns the sliding
+    /// direction of the mesh around. A missing set stays missing under the
+    /// other name.
     pub fn swap_leading_trailing(&mut self) {
-        let lead = self.node_sets.remove("leading");
-        let trail = self.node_sets.remove("trailing");
-        if let Some(t) = trail {
-            self.node_sets.insert("leading".to_string(), t);
-        }
-        if let Some(l) = lead {
-            self.node_sets.insert("trailing".to_string(), l);
+        self.node_sets.swap_leading_trailing();
+    }
+
+    /// Side of the node set `leading` relative to `trailing` (by their mean
+    /// x): the sliding direction the mesh carries. `None` if either set is
+    /// absent or they are not on opposite sides.
+    pub fn leading_side(&self) -> Option<Side> {
+        let mean_x = |name: &str| {
+            let set = self.node_set(name)?;
+            Some(set.iter().map(|&n| self.nodes[n][0]).sum::<f64>() / set.len() as f64)
+        };
+        let (xl, xt) = (mean_x("leading")?, mean_x("trailing")?);
+        if xl < xt {
+            Some(Side::MinX)
+        } else if xl > xt {
+            Some(Side::MaxX)
+        } else {
+            None
         }
     }
 
-    /// Boundary edges as `(element, local face)`: face `k` joins element nodes
-    /// `k` and `k + 1` (mod 4), i.e. Abaqus face `S{k+1}`; an edge is on the
-    /// boundary when no other element shares it.
+    /// Put the node set `leading` on `side` (swapping the side sets if it is
+    /// on the other one); returns whether the sets were swapped.
+    pub fn orient(&mut self, side: Side) -> bool {
+        let swap = self.leading_side() == Some(side.opposite());
+        if swap {
+            self.swap_leading_trailing();
+        }
+        swap
+    }
+
+    /// Node ids of local face `k` of element `e`: element nodes `k` and
+    /// `k + 1` (mod 4), i.e. Abaqus face `S{k+1}`.
+    pub fn face_nodes(&self, e: usize, k: usize) -> [usize; 2] {
+        let el = self.elements[e];
+        [el[k], el[(k + 1) % 4]]
+    }
+
+    /// Boundary edges as `(element, local face)` ([`QuadMesh::face_nodes`]);
+    /// an edge is on the boundary when no other element shares it.
     pub fn boundary_faces(&self) -> Vec<(usize, usize)> {
-        let mut count: HashMap<(usize, usize), usize> = HashMap::new();
-        let key = |a: usize, b: usize| (a.min(b), a.max(b));
-        for el in &self.elements {
-            for k in 0..4 {
-                *count.entry(key(el[k], el[(k + 1) % 4])).or_default() += 1;
-            }
-        }
-        let mut out = Vec::new();
-        for (e, el) in self.elements.iter().enumerate() {
-            for k in 0..4 {
-                if count[&key(el[k], el[(k + 1) % 4])] == 1 {
-                    out.push((e, k));
-                }
-            }
-        }
-        out
+        boundary_faces(self.elements.len(), 4, |e, k| self.face_nodes(e, k))
     }
 
     /// Edge set of a node set: the boundary edges whose two nodes are both in
     /// the node set `name` (e.g. `bottom` gives the contact faces), as
     /// `(element, local face)` (see [`QuadMesh::boundary_faces`]).
     pub fn face_set(&self, name: &str) -> Vec<(usize, usize)> {
-        let Some(set) = self.node_sets.get(name) else {
-            return Vec::new();
-        };
-        let member: HashSet<usize> = set.iter().copied().collect();
-        self.boundary_faces()
-            .into_iter()
-            .filter(|&(e, k)| {
-                let el = self.elements[e];
-                member.contains(&el[k]) && member.contains(&el[(k + 1) % 4])
-            })
-            .collect()
+        faces_in_set(self.boundary_faces(), self.node_set(name), |e, k| {
+            self.face_nodes(e, k)
+        })
     }
 }
 

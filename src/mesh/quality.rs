@@ -46,9 +46,33 @@ fn sub2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] - b[0], a[1] - b[1]]
 }
 
+/// Element figures `(scaled Jacobian, aspect ratio, min angle, max angle)`.
+pub type Figures = (f64, f64, f64, f64);
+
+/// Longest over shortest edge (infinite for a zero-length edge).
+fn aspect_ratio(lmin: f64, lmax: f64) -> f64 {
+    if lmin > 0.0 {
+        lmax / lmin
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Figures of every element `elements` (node ids into `nodes`) by `figures`.
+fn per_element<const K: usize, P: Copy>(
+    elements: &[[usize; K]],
+    nodes: &[P],
+    figures: fn([P; K]) -> Figures,
+) -> Vec<Figures> {
+    elements
+        .iter()
+        .map(|el| figures(el.map(|n| nodes[n])))
+        .collect()
+}
+
 /// Scaled Jacobian, aspect ratio, min and max corner angle (deg) of a quad
 /// with counter-clockwise corners `c`.
-pub fn quad_figures(c: [[f64; 2]; 4]) -> (f64, f64, f64, f64) {
+pub fn quad_figures(c: [[f64; 2]; 4]) -> Figures {
     let mut sj = f64::INFINITY;
     let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut lmin, mut lmax) = (f64::INFINITY, 0.0_f64);
@@ -74,21 +98,17 @@ pub fn quad_figures(c: [[f64; 2]; 4]) -> (f64, f64, f64, f64) {
         amin = amin.min(a);
         amax = amax.max(a);
     }
-    let ar = if lmin > 0.0 {
-        lmax / lmin
-    } else {
-        f64::INFINITY
-    };
-    (sj, ar, amin, amax)
+    (sj, aspect_ratio(lmin, lmax), amin, amax)
+}
+
+/// Per-element figures of a quad mesh.
+pub(super) fn quad_elements(mesh: &QuadMesh) -> Vec<Figures> {
+    per_element(&mesh.elements, &mesh.nodes, quad_figures)
 }
 
 /// Quality figures of a quad mesh (no limits applied).
 pub fn quad_quality(mesh: &QuadMesh) -> Quality {
-    reduce(
-        mesh.elements
-            .iter()
-            .map(|el| quad_figures(el.map(|n| mesh.nodes[n]))),
-    )
+    reduce(&quad_elements(mesh))
 }
 
 fn limits(
@@ -122,17 +142,17 @@ fn limits(
     first_bad.map_or(Ok(()), Err)
 }
 
+/// Quality of a mesh with per-element `figures`, or the first error of
+/// [`limits`].
+fn check(figures: &[Figures], params: &QualityParams) -> Result<Quality, MeshError> {
+    limits(figures.iter().map(|f| (f.0, f.1)), params)?;
+    Ok(reduce(figures))
+}
+
 /// Quality of a quad mesh, or an error naming the first inverted element
 /// (checked before shape) or the first element outside the limits.
 pub fn check_quad(mesh: &QuadMesh, params: &QualityParams) -> Result<Quality, MeshError> {
-    limits(
-        mesh.elements.iter().map(|el| {
-            let (sj, ar, _, _) = quad_figures(el.map(|n| mesh.nodes[n]));
-            (sj, ar)
-        }),
-        params,
-    )?;
-    Ok(quad_quality(mesh))
+    check(&quad_elements(mesh), params)
 }
 
 /// Corner neighbours of the 8-node hexahedron (Abaqus C3D8 / VTK order) such
@@ -173,7 +193,7 @@ fn unit(a: [f64; 3]) -> [f64; 3] {
 }
 
 /// Scaled Jacobian, aspect ratio, min and max face-corner angle (deg) of a hexahedron.
-pub fn hex_figures(c: [[f64; 3]; 8]) -> (f64, f64, f64, f64) {
+pub fn hex_figures(c: [[f64; 3]; 8]) -> Figures {
     let mut sj = f64::INFINITY;
     let (mut lmin, mut lmax) = (f64::INFINITY, 0.0_f64);
     for k in HEX_CORNERS {
@@ -205,39 +225,28 @@ pub fn hex_figures(c: [[f64; 3]; 8]) -> (f64, f64, f64, f64) {
             amax = amax.max(a);
         }
     }
-    let ar = if lmin > 0.0 {
-        lmax / lmin
-    } else {
-        f64::INFINITY
-    };
-    (sj, ar, amin, amax)
+    (sj, aspect_ratio(lmin, lmax), amin, amax)
+}
+
+/// Per-element figures of a hex mesh.
+pub(super) fn hex_elements(mesh: &HexMesh) -> Vec<Figures> {
+    per_element(&mesh.elements, &mesh.nodes, hex_figures)
 }
 
 /// Quality figures of a hex mesh.
 pub fn hex_quality(mesh: &HexMesh) -> Quality {
-    reduce(
-        mesh.elements
-            .iter()
-            .map(|el| hex_figures(el.map(|n| mesh.nodes[n]))),
-    )
+    reduce(&hex_elements(mesh))
 }
 
 /// Quality of a hex mesh, or an error naming the element (see [`check_quad`]).
 pub fn check_hex(mesh: &HexMesh, params: &QualityParams) -> Result<Quality, MeshError> {
-    limits(
-        mesh.elements.iter().map(|el| {
-            let (sj, ar, _, _) = hex_figures(el.map(|n| mesh.nodes[n]));
-            (sj, ar)
-        }),
-        params,
-    )?;
-    Ok(hex_quality(mesh))
+    check(&hex_elements(mesh), params)
 }
 
 /// Fold per-element figures `(scaled Jacobian, aspect ratio, min angle, max
 /// angle)` into mesh figures, remembering the element with the lowest scaled
 /// Jacobian.
-fn reduce(figures: impl Iterator<Item = (f64, f64, f64, f64)>) -> Quality {
+fn reduce(figures: &[Figures]) -> Quality {
     let mut q = Quality {
         elements: 0,
         min_scaled_jacobian: f64::INFINITY,
@@ -246,7 +255,7 @@ fn reduce(figures: impl Iterator<Item = (f64, f64, f64, f64)>) -> Quality {
         min_angle_deg: f64::INFINITY,
         max_angle_deg: f64::NEG_INFINITY,
     };
-    for (e, (sj, ar, amin, amax)) in figures.enumerate() {
+    for (e, &(sj, ar, amin, amax)) in figures.iter().enumerate() {
         q.elements += 1;
         if sj < q.min_scaled_jacobian {
             q.min_scaled_jacobian = sj;

@@ -14,8 +14,10 @@
 
 use super::structured::{boundary_loop, structured_mesh, StructuredParams};
 use super::{QuadMesh, Quality, Smoother};
+use crate::geometry::orient::{decide, LeadingChoice, LeadingOption};
 use crate::geometry::{
-    fit_smoothing_spline, seed_edges, Contour, EdgeSeed, SeedParams, SmoothingParams, SplineFit,
+    fit_smoothing_spline, seed_edges, Contour, EdgeSeed, GeometryError, SeedParams,
+    SmoothingParams, SplineFit,
 };
 
 /// Parameters of the contour -> mesh stage.
@@ -103,4 +105,41 @@ pub fn mesh_contour(contour: &Contour, params: &MeshParams) -> crate::Result<Con
         smoother_used: sm.smoother_used,
         iterations: sm.iterations,
     })
+}
+
+/// The mesh stage with its leading edge: decide the leading edge on the
+/// contour ([`decide`]: the one decision of the sliding direction), mesh it
+/// ([`mesh_contour`], `leading` at min x) and put the node set `leading` on
+/// the chosen side, so the mesh carries the decision to the solver.
+pub fn mesh_oriented(
+    contour: &Contour,
+    params: &MeshParams,
+    leading: LeadingOption,
+) -> crate::Result<(ContourMesh, LeadingChoice)> {
+    let choice = decide(contour, leading)?;
+    let mut r = mesh_contour(contour, params)?;
+    r.mesh.orient(choice.side);
+    Ok((r, choice))
+}
+
+/// The unworn block `[0, length] x [-height, 0]` as a structured `nx` x
+/// `ny` mesh ([`QuadMesh::rectangle`]) with the leading edge decided on its
+/// outline ([`decide`]; a rectangle is symmetric, so `auto` gives min x).
+pub fn block_mesh(
+    length: f64,
+    height: f64,
+    nx: usize,
+    ny: usize,
+    leading: LeadingOption,
+) -> Result<(QuadMesh, LeadingChoice), GeometryError> {
+    let outline = Contour::new(vec![
+        [0.0, 0.0],
+        [0.0, -height],
+        [length, -height],
+        [length, 0.0],
+    ]);
+    let choice = decide(&outline, leading)?;
+    let mut m = QuadMesh::rectangle(length, height, nx, ny);
+    m.orient(choice.side);
+    Ok((m, choice))
 }

@@ -11,12 +11,8 @@
 //!    `xi = i/nx`, `eta = j/ny`:
 //!    `x(i,j) = (1-eta) B_i + eta T_i + (1-xi) L_j + xi R_j
 //!             - [(1-xi)(1-eta) B_0 + xi(1-eta) B_nx + (1-xi) eta T_0 + xi eta T_nx]`.
-//! 2. Winslow smoothing (default; Laplace is the option with `beta = 0`,
-//!    `alpha = gamma = 1`): successive over-relaxation sweeps (omega = 1.8;
-//!    plain Gauss-Seidel needs ~5x more sweeps on a 54 x 19 grid) of
-//!    `alpha x_{xi xi} - 2 beta x_{xi eta} + gamma x_{eta eta} = 0`,
-//!    `alpha = |x_eta|^2, beta = x_xi . x_eta, gamma = |x_xi|^2`, which keeps
-//!    grid lines from folding on concave boundaries (a Laplace smoother can).
+//! 2. Winslow smoothing of the interior ([`super::smooth`], the interior
+//!    smoother re-meshing uses too, here with no node fixed).
 //!    After each sweep the leading/trailing side nodes slide along the spline
 //!    towards the foot point of their inner neighbour (orthogonal grid lines
 //!    at the free sides), half-way blended with their seeded position (so the
@@ -33,21 +29,12 @@
 //! Boundary nodes are points of the spline, so they lie on the smoothed
 //! contour up to round-off.
 
+use super::quad::grid_elements;
 use super::quality::{check_quad, quad_quality, Quality, QualityParams};
+use super::sets::{Grid, NodeSets};
+use super::smooth::{smooth_grid, SmoothParams, Smoother};
 use super::{MeshError, QuadMesh};
 use crate::geometry::{BSpline, EdgeSeed};
-use std::collections::BTreeMap;
-
-/// Interior smoother.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Smoother {
-    /// Coons interpolation only.
-    None,
-    /// Laplace (equipotential on the computational grid).
-    Laplace,
-    /// Winslow (inverse Laplace, default).
-    Winslow,
-}
 
 /// Parameters of the structured mesher.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,13 +54,26 @@ pub struct StructuredParams {
 
 impl Default for StructuredParams {
     fn default() -> Self {
+        let s = SmoothParams::default();
         StructuredParams {
-            smoother: Smoother::Winslow,
-            max_iterations: 400,
-            tolerance: 1e-4,
-            omega: 1.8,
+            smoother: s.smoother,
+            max_iterations: s.max_iterations,
+            tolerance: s.tolerance,
+            omega: s.omega,
             slide_sides: true,
             quality: QualityParams::default(),
+        }
+    }
+}
+
+impl StructuredParams {
+    /// The interior smoother's part.
+    pub fn smooth(&self) -> SmoothParams {
+        SmoothParams {
+            smoother: self.smoother,
+            max_iterations: self.max_iterations,
+            tolerance: self.tolerance,
+            omega: self.omega,
         }
     }
 }
@@ -88,43 +88,6 @@ pub struct StructuredMesh {
     pub iterations: usize,
     /// Which grid was kept.
     pub smoother_used: Smoother,
-}
-
-/// Node sets of a structured `nx` x `ny` grid (ids as in the module doc).
-pub fn structured_sets(nx: usize, ny: usize) -> BTreeMap<String, Vec<usize>> {
-    let id = |i: usize, j: usize| j * (nx + 1) + i;
-    let mut sets = BTreeMap::new();
-    sets.insert(
-        "top".to_string(),
-        (0..=nx).map(|i| id(i, ny)).collect::<Vec<_>>(),
-    );
-    sets.insert("bottom".to_string(), (0..=nx).map(|i| id(i, 0)).collect());
-    sets.insert("leading".to_string(), (0..=ny).map(|j| id(0, j)).collect());
-    sets.insert(
-        "trailing".to_string(),
-        (0..=ny).map(|j| id(nx, j)).collect(),
-    );
-    let mut free: Vec<usize> = (0..=nx).map(|i| id(i, 0)).collect();
-    for j in 1..ny {
-        free.push(id(0, j));
-        free.push(id(nx, j));
-    }
-    sets.insert("free".to_string(), free);
-    for v in sets.values_mut() {
-        v.sort_unstable();
-    }
-    sets
-}
-
-fn elements(nx: usize, ny: usize) -> Vec<[usize; 4]> {
-    let id = |i: usize, j: usize| j * (nx + 1) + i;
-    let mut el = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        for i in 0..nx {
-            el.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    el
 }
 
 /// Coons patch of the seeded sides.
@@ -223,97 +186,49 @@ pub fn structured_mesh(
         });
     }
     let id = |i: usize, j: usize| j * (nx + 1) + i;
+    let grid = Grid { nx, ny };
     let start = coons(spline, seed, nx, ny);
-    let els = elements(nx, ny);
-    let sets = structured_sets(nx, ny);
     let coons_mesh = QuadMesh {
         nodes: start.clone(),
-        elements: els.clone(),
-        node_sets: sets.clone(),
+        elements: grid_elements(grid),
+        node_sets: NodeSets::structured(grid),
+        grid: Some(grid),
     };
     let mut p = start;
     let mut seed_out = seed.clone();
-    let mut iterations = 0;
-    if params.smoother != Smoother::None && nx >= 2 && ny >= 2 {
-        let h = (coons_mesh.area().abs() / (nx * ny) as f64).sqrt();
-        let winslow = params.smoother == Smoother::Winslow;
-        for it in 0..params.max_iterations {
-            iterations = it + 1;
-            let mut max_move: f64 = 0.0;
-            for j in 1..ny {
-                for i in 1..nx {
-                    let e = p[id(i + 1, j)];
-                    let w = p[id(i - 1, j)];
-                    let n = p[id(i, j + 1)];
-                    let s = p[id(i, j - 1)];
-                    let (alpha, beta, gamma, cross) = if winslow {
-                        let xe = [0.5 * (e[0] - w[0]), 0.5 * (e[1] - w[1])];
-                        let xn = [0.5 * (n[0] - s[0]), 0.5 * (n[1] - s[1])];
-                        let ne = p[id(i + 1, j + 1)];
-                        let se = p[id(i + 1, j - 1)];
-                        let nw = p[id(i - 1, j + 1)];
-                        let sw = p[id(i - 1, j - 1)];
-                        (
-                            xn[0] * xn[0] + xn[1] * xn[1],
-                            xe[0] * xn[0] + xe[1] * xn[1],
-                            xe[0] * xe[0] + xe[1] * xe[1],
-                            [ne[0] - se[0] - nw[0] + sw[0], ne[1] - se[1] - nw[1] + sw[1]],
-                        )
-                    } else {
-                        (1.0, 0.0, 1.0, [0.0, 0.0])
-                    };
-                    let den = 2.0 * (alpha + gamma);
-                    if den.is_nan() || den <= 0.0 {
-                        continue;
-                    }
-                    let old = p[id(i, j)];
-                    let mut v = [0.0; 2];
-                    for d in 0..2 {
-                        let gs = (alpha * (e[d] + w[d]) + gamma * (n[d] + s[d])
-                            - 0.5 * beta * cross[d])
-                            / den;
-                        v[d] = old[d] + params.omega * (gs - old[d]);
-                    }
-                    max_move = max_move.max((v[0] - old[0]).hypot(v[1] - old[1]));
-                    p[id(i, j)] = v;
-                }
-            }
-            // On a noisy spline the foot-point projection of a side node can
-            // cycle between neighbouring local minima, so the sweeps never
-            // meet the tolerance; the sides stop sliding after
-            // `SLIDE_SWEEPS` sweeps (converging grids finish well before:
-            // 45-57 sweeps on the benchmark contours) and the interior then
-            // converges with them fixed.
-            if params.slide_sides && it < SLIDE_SWEEPS {
-                let before: Vec<[f64; 2]> =
-                    (1..ny).flat_map(|j| [p[id(0, j)], p[id(nx, j)]]).collect();
-                let l = slide(spline, &mut seed_out.leading, &seed.leading, |j| {
-                    p[id(1, j)]
-                });
-                let r = slide(spline, &mut seed_out.trailing, &seed.trailing, |j| {
-                    p[id(nx - 1, j)]
-                });
-                for j in 1..ny {
-                    p[id(0, j)] = l[j - 1];
-                    p[id(nx, j)] = r[j - 1];
-                }
-                for (k, j) in (1..ny).enumerate() {
-                    let (a, b) = (before[2 * k], before[2 * k + 1]);
-                    let (pa, pb) = (p[id(0, j)], p[id(nx, j)]);
-                    max_move = max_move
-                        .max((pa[0] - a[0]).hypot(pa[1] - a[1]))
-                        .max((pb[0] - b[0]).hypot(pb[1] - b[1]));
-                }
-            }
-            if max_move < params.tolerance * h {
-                break;
-            }
+    let h = (coons_mesh.area().abs() / (nx * ny) as f64).sqrt();
+    let free = vec![false; p.len()];
+    // On a noisy spline the foot-point projection of a side node can cycle
+    // between neighbouring local minima, so the sweeps never meet the
+    // tolerance; the sides stop sliding after `SLIDE_SWEEPS` sweeps
+    // (converging grids finish well before: 45-57 sweeps on the benchmark
+    // contours) and the interior then converges with them fixed.
+    let slide_sides = |it: usize, p: &mut [[f64; 2]]| -> f64 {
+        if !(params.slide_sides && it < SLIDE_SWEEPS) {
+            return 0.0;
         }
-    }
+        let l = slide(spline, &mut seed_out.leading, &seed.leading, |j| {
+            p[id(1, j)]
+        });
+        let r = slide(spline, &mut seed_out.trailing, &seed.trailing, |j| {
+            p[id(nx - 1, j)]
+        });
+        let mut max_move: f64 = 0.0;
+        for j in 1..ny {
+            let (a, b) = (p[id(0, j)], p[id(nx, j)]);
+            let (pa, pb) = (l[j - 1], r[j - 1]);
+            max_move = max_move
+                .max((pa[0] - a[0]).hypot(pa[1] - a[1]))
+                .max((pb[0] - b[0]).hypot(pb[1] - b[1]));
+            p[id(0, j)] = pa;
+            p[id(nx, j)] = pb;
+        }
+        max_move
+    };
+    let iterations = smooth_grid(&mut p, grid, &free, h, &params.smooth(), slide_sides);
     let smoothed = QuadMesh {
         nodes: p,
-        elements: els,
-        node_sets: sets,
+        ..coons_mesh.clone()
     };
     let qs = quad_quality(&smoothed);
     let qc = quad_quality(&coons_mesh);

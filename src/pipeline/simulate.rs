@@ -10,11 +10,10 @@ use crate::error::{Error, Result};
 use crate::fe::{
     output, FrictionLaw, Model, Params, Simulation, Solver, StepSummary, TestProgram, STEP_NAMES,
 };
-use crate::geometry::orient::{detect, LeadingOption, OrientParams, Side};
-use crate::geometry::Contour;
+use crate::geometry::orient::{LeadingOption, Side};
 use crate::io::OutDir;
 use crate::material::{Material, MaterialFile};
-use crate::mesh::QuadMesh;
+use crate::mesh::{apply_leading, QuadMesh};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -99,95 +98,6 @@ pub fn read_mesh(path: &std::path::Path) -> Result<(QuadMesh, String)> {
     Ok((mesh, path.display().to_string()))
 }
 
-/// Side of the mesh's node set `leading` relative to `trailing` (by their
-/// mean x), `None` if either set is missing or empty or they coincide.
-pub fn leading_side(mesh: &QuadMesh) -> Option<Side> {
-    let mean_x = |name: &str| {
-        let set = mesh.node_set(name).filter(|s| !s.is_empty())?;
-        Some(set.iter().map(|&n| mesh.nodes[n][0]).sum::<f64>() / set.len() as f64)
-    };
-    let (xl, xt) = (mean_x("leading")?, mean_x("trailing")?);
-    if xl < xt {
-        Some(Side::MinX)
-    } else if xl > xt {
-        Some(Side::MaxX)
-    } else {
-        None
-    }
-}
-
-/// The mesh's boundary as a closed counter-clockwise polygon of its nodes
-/// (boundary element faces chained end to start), `None` if the boundary is
-/// not one loop.
-pub fn mesh_outline(mesh: &QuadMesh) -> Option<Contour> {
-    let faces = mesh.boundary_faces();
-    let next: std::collections::HashMap<usize, usize> = faces
-        .iter()
-        .map(|&(e, k)| {
-            let el = mesh.elements[e];
-            (el[k], el[(k + 1) % 4])
-        })
-        .collect();
-    let start = *next.keys().min()?;
-    let mut pts = vec![mesh.nodes[start]];
-    let mut n = next[&start];
-    while n != start {
-        if pts.len() > faces.len() {
-            return None;
-        }
-        pts.push(mesh.nodes[n]);
-        n = *next.get(&n)?;
-    }
-    (pts.len() == faces.len()).then(|| Contour::new(pts))
-}
-
-/// Apply `--leading` to the mesh's side sets; returns the side and why.
-/// With `Auto` the sets are kept, and the mesh outline is measured
-/// ([`crate::geometry::orient::detect`]) to say whether it agrees.
-pub fn orient_mesh(mesh: &mut QuadMesh, option: LeadingOption) -> Result<(Side, String)> {
-    let current = leading_side(mesh).ok_or_else(|| Error::Argument {
-        name: "--mesh".into(),
-        value: String::new(),
-        reason: "the mesh has no node sets LEADING and TRAILING on opposite sides: the counter surface moves from the leading towards the trailing side (`treadwear mesh` writes both)".into(),
-    })?;
-    let want = match option {
-        LeadingOption::Auto => {
-            let d = mesh_outline(mesh).and_then(|c| detect(&c, &OrientParams::default()).ok());
-            let how = match d.map(|d| (d.leading, d)) {
-                Some((Some(s), d)) if s == current => format!(
-                    "; its outline is more worn there: bottom lift {:.3} mm at min x, {:.3} mm at max x",
-                    d.lift_min_x_mm, d.lift_max_x_mm
-                ),
-                Some((Some(s), d)) => format!(
-                    "; note: its outline looks more worn at {s} (bottom lift {:.3} mm at min x, {:.3} mm at max x): give --leading {s} if the counter surface reached that side first",
-                    d.lift_min_x_mm, d.lift_max_x_mm
-                ),
-                _ => "; its outline is not clearly asymmetric".to_string(),
-            };
-            return Ok((
-                current,
-                format!("leading edge at {current} (the mesh's node set 'leading'{how})"),
-            ));
-        }
-        LeadingOption::MinX => Side::MinX,
-        LeadingOption::MaxX => Side::MaxX,
-    };
-    if want == current {
-        Ok((
-            want,
-            format!(
-                "leading edge at {want} (given by --leading {want}, as in the mesh's node sets)"
-            ),
-        ))
-    } else {
-        mesh.swap_leading_trailing();
-        Ok((
-            want,
-            format!("leading edge at {want} (given by --leading {want}; the mesh's node sets 'leading' and 'trailing' were swapped)"),
-        ))
-    }
-}
-
 /// Build the test program and material from the request (no files written).
 pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>, String)> {
     if !(req.pressure_mpa > 0.0 && req.pressure_mpa.is_finite()) {
@@ -265,7 +175,7 @@ pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>,
 pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     let (mut program, material, source) = prepare(req)?;
     let mut mesh = req.mesh.clone();
-    let (leading_edge, leading_reason) = orient_mesh(&mut mesh, req.leading)?;
+    let (leading_edge, leading_reason) = apply_leading(&mut mesh, req.leading)?;
     let model = Model::block(&mesh, material.as_ref())?;
     program.area_mm = model.top_length();
     let mut steps = program.steps();
@@ -536,28 +446,4 @@ pub fn compare_with_calculix(
         ccx_wall_s: ccx_wall,
         ccx_increments: totals.len(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The outline of a structured rectangle: every boundary node once,
-    /// counter-clockwise, enclosing l x h; `orient_mesh` keeps or swaps the sets.
-    #[test]
-    fn mesh_outline_and_orient_mesh() {
-        let mut m = QuadMesh::rectangle(30.0, 11.245, 25, 9);
-        let c = mesh_outline(&m).unwrap();
-        assert_eq!(c.points.len(), 2 * (25 + 9));
-        assert!((c.signed_area() - 30.0 * 11.245).abs() < 1e-9);
-        assert_eq!(leading_side(&m), Some(Side::MinX));
-        let (s, why) = orient_mesh(&mut m, LeadingOption::Auto).unwrap();
-        assert_eq!(s, Side::MinX);
-        assert!(why.contains("not clearly asymmetric"), "{why}");
-        let (s, why) = orient_mesh(&mut m, LeadingOption::MaxX).unwrap();
-        assert_eq!((s, leading_side(&m)), (Side::MaxX, Some(Side::MaxX)));
-        assert!(why.contains("swapped"), "{why}");
-        m.node_sets.remove("trailing");
-        assert!(orient_mesh(&mut m, LeadingOption::Auto).is_err());
-    }
 }

@@ -8,6 +8,9 @@
 //! BACK), and element-face surfaces `*SURFACE, NAME=S_BOTTOM, TYPE=ELEMENT`
 //! (also S_TRAILING, S_TOP, S_LEADING; 3D S_FRONT, S_BACK) with Abaqus face
 //! labels (CPE4: S1 = nodes 1-2, S2 = 2-3, S3 = 3-4, S4 = 4-1; C3D8: S1..S6).
+//! A structured mesh also gets the comment line `** grid: nx = 32, ny = 8`
+//! (3D: `** grid: nx = 32, ny = 8, nz = 20`), which the reader turns back
+//! into [`QuadMesh::grid`] / [`HexMesh::grid`] and [`HexMesh::layers`].
 //!
 //! Read: [`read_inp`] / [`read_inp_hex`] accept what is written here and the
 //! common variants (keywords in any case, `GENERATE` sets, sets named inside
@@ -15,7 +18,7 @@
 //! they do not use are skipped. Every error names the file and line.
 
 use super::View;
-use crate::mesh::{HexMesh, MeshError, QuadMesh};
+use crate::mesh::{Grid, HexMesh, MeshError, NodeSets, QuadMesh};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write;
 use std::path::Path;
@@ -54,6 +57,13 @@ fn render(v: &View) -> String {
         s,
         "** node sets: TOP (glued), BOTTOM (contact), LEADING (min x), TRAILING (max x), FREE (boundary without TOP)"
     );
+    if let Some(Grid { nx, ny }) = v.grid {
+        let nz = v
+            .layers
+            .map(|nz| format!(", nz = {nz}"))
+            .unwrap_or_default();
+        let _ = writeln!(s, "{GRID_COMMENT} nx = {nx}, ny = {ny}{nz}");
+    }
     s.push_str("*NODE\n");
     for (i, p) in v.points.iter().enumerate() {
         if v.dim == 2 {
@@ -75,7 +85,7 @@ fn render(v: &View) -> String {
         let _ = writeln!(s, "{}, {}", k + 1, ids.join(", "));
     }
     s.push_str("*ELSET, ELSET=ALL\nBLOCK\n");
-    for (name, set) in &v.node_sets {
+    for (name, set) in v.node_sets.iter() {
         let _ = writeln!(s, "*NSET, NSET={}", name.to_uppercase());
         id_lines(&mut s, set.iter().map(|i| i + 1));
     }
@@ -91,6 +101,46 @@ fn render(v: &View) -> String {
     s
 }
 
+/// Start of the comment line that carries the structured grid size.
+const GRID_COMMENT: &str = "** grid:";
+
+/// The grid size of a `** grid: nx = .., ny = ..[, nz = ..]` line:
+/// `(nx, ny, nz)`.
+fn grid_comment(
+    line: &str,
+    file: &Path,
+    line_no: usize,
+) -> Result<(Grid, Option<usize>), MeshError> {
+    let rest = &line[GRID_COMMENT.len()..];
+    let mut v: HashMap<String, usize> = HashMap::new();
+    for part in rest.split(',') {
+        let mut kv = part.splitn(2, '=');
+        let (k, val) = (
+            kv.next().unwrap_or("").trim(),
+            kv.next().unwrap_or("").trim(),
+        );
+        let n = val
+            .parse::<usize>()
+            .ok()
+            .filter(|n| *n >= 1)
+            .ok_or_else(|| {
+                err(
+                    file,
+                    line_no,
+                    format!(
+                        "grid size '{}' is not 'name = count' with a count >= 1",
+                        part.trim()
+                    ),
+                )
+            })?;
+        v.insert(k.to_lowercase(), n);
+    }
+    match (v.get("nx"), v.get("ny")) {
+        (Some(&nx), Some(&ny)) => Ok((Grid { nx, ny }, v.get("nz").copied())),
+        _ => Err(err(file, line_no, "grid line needs nx = .. and ny = ..")),
+    }
+}
+
 /// Parsed `.inp` content, dimension-independent.
 struct Parsed {
     /// Node coordinates in file order, with their ids.
@@ -98,6 +148,8 @@ struct Parsed {
     /// Elements: (type, id, node ids, line).
     elements: Vec<(String, usize, Vec<usize>, usize)>,
     nsets: BTreeMap<String, Vec<usize>>,
+    /// The grid comment line, if any: (grid, layers, line).
+    grid: Option<(Grid, Option<usize>, usize)>,
 }
 
 fn err(file: &Path, line: usize, reason: impl Into<String>) -> MeshError {
@@ -132,263 +184,340 @@ fn keyword(line: &str) -> (String, HashMap<String, String>) {
     (kw, params)
 }
 
-fn parse(text: &str, file: &Path) -> Result<Parsed, MeshError> {
-    #[derive(PartialEq)]
-    enum Block {
-        None,
-        Node,
-        Element(String, usize, Option<String>),
-        Nset(String, bool),
-        Elset(String, bool),
-    }
-    let mut block = Block::None;
-    let mut p = Parsed {
-        nodes: Vec::new(),
-        elements: Vec::new(),
-        nsets: BTreeMap::new(),
-    };
-    let mut elsets: BTreeMap<String, Vec<usize>> = BTreeMap::new();
-    let mut node_ids: HashMap<usize, usize> = HashMap::new();
-    let mut element_ids: HashMap<usize, usize> = HashMap::new();
-    // Pending element (continued on the next line).
-    let mut pending: Vec<usize> = Vec::new();
-    let mut pending_line = 0;
-    let int = |tok: &str, line: usize, what: &str| -> Result<usize, MeshError> {
+/// The data block the reader is in.
+#[derive(PartialEq)]
+enum Block {
+    None,
+    Node,
+    /// (element type, nodes per element, ELSET=)
+    Element(String, usize, Option<String>),
+    /// (set name, GENERATE)
+    Nset(String, bool),
+    Elset(String, bool),
+}
+
+/// Reader state: what is parsed so far, the current block and an element
+/// continued on the next line.
+struct Reader<'a> {
+    file: &'a Path,
+    p: Parsed,
+    block: Block,
+    elsets: BTreeMap<String, Vec<usize>>,
+    node_ids: HashMap<usize, usize>,
+    element_ids: HashMap<usize, usize>,
+    pending: Vec<usize>,
+    pending_line: usize,
+}
+
+impl Reader<'_> {
+    fn int(&self, tok: &str, line: usize, what: &str) -> Result<usize, MeshError> {
         tok.trim().parse::<usize>().map_err(|_| {
             err(
-                file,
+                self.file,
                 line,
                 format!("'{}' is not a valid {what}", tok.trim()),
             )
         })
+    }
+
+    fn incomplete(&self) -> Result<(), MeshError> {
+        if self.pending.is_empty() {
+            Ok(())
+        } else {
+            Err(err(
+                self.file,
+                self.pending_line,
+                "element data line is incomplete (too few node ids)",
+            ))
+        }
+    }
+
+    /// A `*KEYWORD, ...` line: start its block.
+    fn keyword_line(&mut self, line: &str, line_no: usize) -> Result<(), MeshError> {
+        self.incomplete()?;
+        let file = self.file;
+        let (kw, params) = keyword(line);
+        let named = |key: &str, what: &str| {
+            params
+                .get(key)
+                .filter(|n| !n.is_empty())
+                .map(|n| n.to_uppercase())
+                .ok_or_else(|| err(file, line_no, format!("*{key} without a name ({what})")))
+        };
+        self.block = match kw.as_str() {
+            "NODE" => Block::Node,
+            "ELEMENT" => {
+                let t = params
+                    .get("TYPE")
+                    .map(|t| t.to_uppercase())
+                    .ok_or_else(|| {
+                        err(
+                            file,
+                            line_no,
+                            "*ELEMENT without TYPE= (expected TYPE=CPE4 or TYPE=C3D8)",
+                        )
+                    })?;
+                let n = nodes_per_element(&t).ok_or_else(|| {
+                    err(
+                        file,
+                        line_no,
+                        format!("element type {t} is not supported (4-node quads CPE4/CPS4 or 8-node hexahedra C3D8)"),
+                    )
+                })?;
+                Block::Element(t, n, params.get("ELSET").map(|s| s.to_uppercase()))
+            }
+            "NSET" => Block::Nset(named("NSET", "NSET=...")?, params.contains_key("GENERATE")),
+            "ELSET" => Block::Elset(
+                named("ELSET", "ELSET=...")?,
+                params.contains_key("GENERATE"),
+            ),
+            _ => Block::None,
+        };
+        if let (Block::Node, Some(n)) = (&self.block, params.get("NSET")) {
+            self.p.nsets.entry(n.to_uppercase()).or_default();
+        }
+        Ok(())
+    }
+
+    /// A `*NODE` data line: id, 2 or 3 coordinates.
+    fn node_line(&mut self, toks: &[&str], line_no: usize) -> Result<(), MeshError> {
+        let id = self.int(toks[0], line_no, "node id")?;
+        let coords: Vec<f64> = toks[1..]
+            .iter()
+            .filter(|t| !t.is_empty())
+            .map(|t| {
+                t.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        err(
+                            self.file,
+                            line_no,
+                            format!("node {id}: coordinate '{t}' is not a finite number"),
+                        )
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        if coords.is_empty() || coords.len() > 3 {
+            return Err(err(
+                self.file,
+                line_no,
+                format!(
+                    "node {id}: expected 2 or 3 coordinates, found {}",
+                    coords.len()
+                ),
+            ));
+        }
+        if self.node_ids.insert(id, self.p.nodes.len()).is_some() {
+            return Err(err(
+                self.file,
+                line_no,
+                format!("node {id} is defined twice"),
+            ));
+        }
+        self.p.nodes.push((id, coords, line_no));
+        Ok(())
+    }
+
+    /// An `*ELEMENT` data line (an element may continue on the next line).
+    fn element_line(
+        &mut self,
+        toks: &[&str],
+        line_no: usize,
+        t: &str,
+        n: usize,
+        elset: Option<&str>,
+    ) -> Result<(), MeshError> {
+        let file = self.file;
+        if self.pending.is_empty() {
+            self.pending_line = line_no;
+        }
+        for tok in toks.iter().filter(|t| !t.is_empty()) {
+            let v = self.int(tok, line_no, "element or node id")?;
+            self.pending.push(v);
+        }
+        let pl = self.pending_line;
+        if self.pending.len() > n + 1 {
+            return Err(err(
+                file,
+                pl,
+                format!(
+                    "element {} of type {t} has {} node ids, expected {n}",
+                    self.pending[0],
+                    self.pending.len() - 1
+                ),
+            ));
+        }
+        if self.pending.len() < n + 1 {
+            return Ok(());
+        }
+        let id = self.pending[0];
+        if let Some(nid) = self.pending[1..]
+            .iter()
+            .find(|nid| !self.node_ids.contains_key(nid))
+        {
+            return Err(err(
+                file,
+                pl,
+                format!("element {id} uses node {nid}, which is not defined (above)"),
+            ));
+        }
+        if self.element_ids.insert(id, self.p.elements.len()).is_some() {
+            return Err(err(file, pl, format!("element {id} is defined twice")));
+        }
+        if let Some(es) = elset {
+            self.elsets.entry(es.to_string()).or_default().push(id);
+        }
+        let nodes = self.pending[1..].to_vec();
+        self.p.elements.push((t.to_string(), id, nodes, pl));
+        self.pending.clear();
+        Ok(())
+    }
+
+    /// A `*NSET` / `*ELSET` data line: ids, names of sets above, or
+    /// `first, last[, increment]` with GENERATE.
+    fn set_line(
+        &mut self,
+        toks: &[&str],
+        line_no: usize,
+        name: &str,
+        generate: bool,
+        is_node: bool,
+    ) -> Result<(), MeshError> {
+        let file = self.file;
+        let mut ids = Vec::new();
+        if generate {
+            let v: Vec<usize> = toks
+                .iter()
+                .filter(|t| !t.is_empty())
+                .map(|t| self.int(t, line_no, "GENERATE value"))
+                .collect::<Result<_, _>>()?;
+            let (a, b, step) = match v.as_slice() {
+                [a, b] => (*a, *b, 1),
+                [a, b, c] => (*a, *b, *c),
+                _ => {
+                    return Err(err(
+                        file,
+                        line_no,
+                        "GENERATE line must be: first, last[, increment]",
+                    ))
+                }
+            };
+            if step == 0 || b < a {
+                return Err(err(
+                    file,
+                    line_no,
+                    format!("GENERATE {a}, {b}, {step}: need first <= last and increment > 0"),
+                ));
+            }
+            ids.extend((a..=b).step_by(step));
+        } else {
+            for tok in toks.iter().filter(|t| !t.is_empty()) {
+                if let Ok(i) = tok.parse::<usize>() {
+                    ids.push(i);
+                    continue;
+                }
+                let key = tok.to_uppercase();
+                let named = if is_node {
+                    self.p.nsets.get(&key)
+                } else {
+                    self.elsets.get(&key)
+                };
+                match named {
+                    Some(v) => ids.extend(v.iter().copied()),
+                    None => {
+                        return Err(err(
+                            file,
+                            line_no,
+                            format!("'{tok}' is neither an id nor a set defined above"),
+                        ))
+                    }
+                }
+            }
+        }
+        let (known, what) = if is_node {
+            (&self.node_ids, "node")
+        } else {
+            (&self.element_ids, "element")
+        };
+        if let Some(i) = ids.iter().find(|i| !known.contains_key(i)) {
+            return Err(err(
+                file,
+                line_no,
+                format!("set {name} lists {what} {i}, which is not defined (above)"),
+            ));
+        }
+        let target = if is_node {
+            self.p.nsets.entry(name.to_string()).or_default()
+        } else {
+            self.elsets.entry(name.to_string()).or_default()
+        };
+        target.extend(ids);
+        Ok(())
+    }
+
+    /// One data line of the current block.
+    fn data_line(&mut self, line: &str, line_no: usize) -> Result<(), MeshError> {
+        let toks: Vec<&str> = line.split(',').map(|t| t.trim()).collect();
+        match std::mem::replace(&mut self.block, Block::None) {
+            Block::None => Ok(()),
+            Block::Node => {
+                self.block = Block::Node;
+                self.node_line(&toks, line_no)
+            }
+            Block::Element(t, n, elset) => {
+                let r = self.element_line(&toks, line_no, &t, n, elset.as_deref());
+                self.block = Block::Element(t, n, elset);
+                r
+            }
+            Block::Nset(name, generate) => {
+                let r = self.set_line(&toks, line_no, &name, generate, true);
+                self.block = Block::Nset(name, generate);
+                r
+            }
+            Block::Elset(name, generate) => {
+                let r = self.set_line(&toks, line_no, &name, generate, false);
+                self.block = Block::Elset(name, generate);
+                r
+            }
+        }
+    }
+}
+
+fn parse(text: &str, file: &Path) -> Result<Parsed, MeshError> {
+    let mut r = Reader {
+        file,
+        p: Parsed {
+            nodes: Vec::new(),
+            elements: Vec::new(),
+            nsets: BTreeMap::new(),
+            grid: None,
+        },
+        block: Block::None,
+        elsets: BTreeMap::new(),
+        node_ids: HashMap::new(),
+        element_ids: HashMap::new(),
+        pending: Vec::new(),
+        pending_line: 0,
     };
     for (k, raw) in text.lines().enumerate() {
         let line_no = k + 1;
         let line = raw.trim();
-        if line.is_empty() || line.starts_with("**") {
+        if line.starts_with(GRID_COMMENT) {
+            let (g, nz) = grid_comment(line, file, line_no)?;
+            r.p.grid = Some((g, nz, line_no));
+        } else if line.is_empty() || line.starts_with("**") {
             continue;
-        }
-        if line.starts_with('*') {
-            if !pending.is_empty() {
-                return Err(err(
-                    file,
-                    pending_line,
-                    "element data line is incomplete (too few node ids)",
-                ));
-            }
-            let (kw, params) = keyword(line);
-            block = match kw.as_str() {
-                "NODE" => Block::Node,
-                "ELEMENT" => {
-                    let t = params
-                        .get("TYPE")
-                        .map(|t| t.to_uppercase())
-                        .ok_or_else(|| {
-                            err(
-                                file,
-                                line_no,
-                                "*ELEMENT without TYPE= (expected TYPE=CPE4 or TYPE=C3D8)",
-                            )
-                        })?;
-                    let n = nodes_per_element(&t).ok_or_else(|| {
-                        err(
-                            file,
-                            line_no,
-                            format!("element type {t} is not supported (4-node quads CPE4/CPS4 or 8-node hexahedra C3D8)"),
-                        )
-                    })?;
-                    Block::Element(t, n, params.get("ELSET").map(|s| s.to_uppercase()))
-                }
-                "NSET" => {
-                    let name = params
-                        .get("NSET")
-                        .filter(|n| !n.is_empty())
-                        .ok_or_else(|| err(file, line_no, "*NSET without a name (NSET=...)"))?;
-                    Block::Nset(name.to_uppercase(), params.contains_key("GENERATE"))
-                }
-                "ELSET" => {
-                    let name = params
-                        .get("ELSET")
-                        .filter(|n| !n.is_empty())
-                        .ok_or_else(|| err(file, line_no, "*ELSET without a name (ELSET=...)"))?;
-                    Block::Elset(name.to_uppercase(), params.contains_key("GENERATE"))
-                }
-                _ => Block::None,
-            };
-            if let Block::Node = block {
-                if let Some(n) = params.get("NSET") {
-                    p.nsets.entry(n.to_uppercase()).or_default();
-                }
-            }
-            continue;
-        }
-        let toks: Vec<&str> = line.split(',').map(|t| t.trim()).collect();
-        match &block {
-            Block::None => {}
-            Block::Node => {
-                let id = int(toks[0], line_no, "node id")?;
-                let coords: Vec<f64> = toks[1..]
-                    .iter()
-                    .filter(|t| !t.is_empty())
-                    .map(|t| {
-                        t.parse::<f64>()
-                            .ok()
-                            .filter(|v| v.is_finite())
-                            .ok_or_else(|| {
-                                err(
-                                    file,
-                                    line_no,
-                                    format!("node {id}: coordinate '{t}' is not a finite number"),
-                                )
-                            })
-                    })
-                    .collect::<Result<_, _>>()?;
-                if coords.is_empty() || coords.len() > 3 {
-                    return Err(err(
-                        file,
-                        line_no,
-                        format!(
-                            "node {id}: expected 2 or 3 coordinates, found {}",
-                            coords.len()
-                        ),
-                    ));
-                }
-                if node_ids.insert(id, p.nodes.len()).is_some() {
-                    return Err(err(file, line_no, format!("node {id} is defined twice")));
-                }
-                p.nodes.push((id, coords, line_no));
-            }
-            Block::Element(t, n, elset) => {
-                if pending.is_empty() {
-                    pending_line = line_no;
-                }
-                for tok in toks.iter().filter(|t| !t.is_empty()) {
-                    pending.push(int(tok, line_no, "element or node id")?);
-                }
-                if pending.len() > n + 1 {
-                    return Err(err(
-                        file,
-                        pending_line,
-                        format!(
-                            "element {} of type {t} has {} node ids, expected {n}",
-                            pending[0],
-                            pending.len() - 1
-                        ),
-                    ));
-                }
-                if pending.len() == n + 1 {
-                    let id = pending[0];
-                    for &nid in &pending[1..] {
-                        if !node_ids.contains_key(&nid) {
-                            return Err(err(
-                                file,
-                                pending_line,
-                                format!(
-                                    "element {id} uses node {nid}, which is not defined (above)"
-                                ),
-                            ));
-                        }
-                    }
-                    if element_ids.insert(id, p.elements.len()).is_some() {
-                        return Err(err(
-                            file,
-                            pending_line,
-                            format!("element {id} is defined twice"),
-                        ));
-                    }
-                    if let Some(es) = elset {
-                        elsets.entry(es.clone()).or_default().push(id);
-                    }
-                    p.elements
-                        .push((t.clone(), id, pending[1..].to_vec(), pending_line));
-                    pending.clear();
-                }
-            }
-            Block::Nset(name, generate) | Block::Elset(name, generate) => {
-                let is_node = matches!(block, Block::Nset(..));
-                let mut ids = Vec::new();
-                if *generate {
-                    let v: Vec<usize> = toks
-                        .iter()
-                        .filter(|t| !t.is_empty())
-                        .map(|t| int(t, line_no, "GENERATE value"))
-                        .collect::<Result<_, _>>()?;
-                    let (a, b, step) = match v.as_slice() {
-                        [a, b] => (*a, *b, 1),
-                        [a, b, c] => (*a, *b, *c),
-                        _ => {
-                            return Err(err(
-                                file,
-                                line_no,
-                                "GENERATE line must be: first, last[, increment]",
-                            ))
-                        }
-                    };
-                    if step == 0 || b < a {
-                        return Err(err(
-                            file,
-                            line_no,
-                            format!(
-                                "GENERATE {a}, {b}, {step}: need first <= last and increment > 0"
-                            ),
-                        ));
-                    }
-                    ids.extend((a..=b).step_by(step));
-                } else {
-                    for tok in toks.iter().filter(|t| !t.is_empty()) {
-                        if let Ok(i) = tok.parse::<usize>() {
-                            ids.push(i);
-                        } else {
-                            let key = tok.to_uppercase();
-                            let named = if is_node {
-                                p.nsets.get(&key)
-                            } else {
-                                elsets.get(&key)
-                            };
-                            match named {
-                                Some(v) => ids.extend(v.iter().copied()),
-                                None => {
-                                    return Err(err(
-                                        file,
-                                        line_no,
-                                        format!("'{tok}' is neither an id nor a set defined above"),
-                                    ))
-                                }
-                            }
-                        }
-                    }
-                }
-                for &i in &ids {
-                    let known = if is_node {
-                        node_ids.contains_key(&i)
-                    } else {
-                        element_ids.contains_key(&i)
-                    };
-                    if !known {
-                        let what = if is_node { "node" } else { "element" };
-                        return Err(err(
-                            file,
-                            line_no,
-                            format!("set {name} lists {what} {i}, which is not defined (above)"),
-                        ));
-                    }
-                }
-                let target = if is_node {
-                    p.nsets.entry(name.clone()).or_default()
-                } else {
-                    elsets.entry(name.clone()).or_default()
-                };
-                target.extend(ids);
-            }
+        } else if line.starts_with('*') {
+            r.keyword_line(line, line_no)?;
+        } else {
+            r.data_line(line, line_no)?;
         }
     }
-    if !pending.is_empty() {
-        return Err(err(
-            file,
-            pending_line,
-            "element data line is incomplete (too few node ids)",
-        ));
-    }
+    r.incomplete()?;
+    let Reader {
+        mut p, node_ids, ..
+    } = r;
     if p.nodes.is_empty() {
         return Err(err(file, 1, "no *NODE data found"));
     }
@@ -402,19 +531,57 @@ fn parse(text: &str, file: &Path) -> Result<Parsed, MeshError> {
         idx.dedup();
         *v = idx;
     }
-    let map: HashMap<usize, usize> = node_ids;
     for el in p.elements.iter_mut() {
         for n in el.2.iter_mut() {
-            *n = map[n];
+            *n = node_ids[n];
         }
     }
     Ok(p)
 }
 
-fn lower_sets(sets: BTreeMap<String, Vec<usize>>) -> BTreeMap<String, Vec<usize>> {
-    sets.into_iter()
-        .map(|(k, v)| (k.to_lowercase(), v))
-        .collect()
+fn lower_sets(sets: BTreeMap<String, Vec<usize>>) -> NodeSets {
+    let mut out = NodeSets::default();
+    for (k, v) in sets {
+        out.insert(k.to_lowercase(), v);
+    }
+    out
+}
+
+/// The grid line (if any) must agree with the node and element counts; a
+/// 3D mesh (`solid`) needs its layers `nz` on the line.
+fn check_grid(
+    grid: Option<(Grid, Option<usize>, usize)>,
+    solid: bool,
+    nodes: usize,
+    elements: usize,
+    file: &Path,
+) -> Result<(), MeshError> {
+    let Some((Grid { nx, ny }, nz, line)) = grid else {
+        return Ok(());
+    };
+    let (n, e, says) = match (solid, nz) {
+        (false, None) => (
+            (nx + 1) * (ny + 1),
+            nx * ny,
+            format!("nx = {nx}, ny = {ny}"),
+        ),
+        (true, Some(nz)) => (
+            (nx + 1) * (ny + 1) * (nz + 1),
+            nx * ny * nz,
+            format!("nx = {nx}, ny = {ny}, nz = {nz}"),
+        ),
+        (false, Some(_)) => return Err(err(file, line, "nz on the grid line of a plane mesh")),
+        (true, None) => return Err(err(file, line, "the grid line of a 3D mesh needs nz = ..")),
+    };
+    if (n, e) == (nodes, elements) {
+        Ok(())
+    } else {
+        Err(err(
+            file,
+            line,
+            format!("the grid line says {says}: {n} nodes and {e} elements, the file has {nodes} and {elements}"),
+        ))
+    }
 }
 
 /// Read a plane 4-node mesh written by [`write_inp`] (or any `.inp` with
@@ -452,10 +619,13 @@ pub fn read_inp(text: &str, file: &Path) -> crate::Result<QuadMesh> {
         }
         elements.push([n[0], n[1], n[2], n[3]]);
     }
+    check_grid(p.grid, false, nodes.len(), elements.len(), file)?;
+    let grid = p.grid.map(|(g, _, _)| g);
     Ok(QuadMesh {
         nodes,
         elements,
         node_sets: lower_sets(p.nsets),
+        grid,
     })
 }
 
@@ -482,10 +652,15 @@ pub fn read_inp_hex(text: &str, file: &Path) -> crate::Result<HexMesh> {
         }
         elements.push([n[0], n[1], n[2], n[3], n[4], n[5], n[6], n[7]]);
     }
+    check_grid(p.grid, true, nodes.len(), elements.len(), file)?;
+    let grid = p.grid.map(|(g, _, _)| g);
+    let layers = p.grid.and_then(|(_, nz, _)| nz);
     Ok(HexMesh {
         nodes,
         elements,
         node_sets: lower_sets(p.nsets),
+        grid,
+        layers,
     })
 }
 

@@ -5,7 +5,8 @@
 //!
 //! Set names in files: node sets `TOP`, `BOTTOM`, `LEADING`, `TRAILING`,
 //! `FREE` (3D also `FRONT`, `BACK`) for the lowercase [`QuadMesh`] /
-//! [`HexMesh`] sets; element sets `BLOCK` and `ALL`.
+//! [`HexMesh`] sets; element sets `BLOCK` and `ALL`. The `.inp` also
+//! carries the structured grid size in a comment line (see [`inp`]).
 
 mod inp;
 mod msh;
@@ -13,11 +14,11 @@ mod vtu;
 
 pub use inp::{read_inp, read_inp_hex, write_inp, write_inp_hex};
 pub use msh::{write_msh, write_msh_hex};
-pub use vtu::{write_vtu, write_vtu_hex};
+pub use vtu::{write_vtu, write_vtu_fields, write_vtu_hex, PointField};
 
-use super::quality::{hex_figures, quad_figures, HEX_FACES};
+use super::quality::{hex_elements, quad_elements};
+use super::sets::{Grid, NodeSets};
 use super::{HexMesh, QuadMesh};
-use std::collections::BTreeMap;
 
 /// Boundary face sets written to the files, in this order.
 const FACE_SETS_2D: [&str; 4] = ["bottom", "trailing", "top", "leading"];
@@ -31,70 +32,70 @@ struct View {
     dim: usize,
     points: Vec<[f64; 3]>,
     cells: Vec<Vec<usize>>,
-    node_sets: BTreeMap<String, Vec<usize>>,
+    node_sets: NodeSets,
+    /// Structured grid of the (extruded) plane mesh, and layers in 3D.
+    grid: Option<Grid>,
+    layers: Option<usize>,
     /// (set name, faces as (element, local face, face node ids)).
     face_sets: Vec<(String, Faces)>,
     scaled_jacobian: Vec<f64>,
 }
 
 impl View {
-    fn quad(m: &QuadMesh) -> View {
-        let face_sets = FACE_SETS_2D
+    /// Face sets of `names` present in `sets`, from `face_set(name)` and
+    /// the face nodes `face_nodes(e, f)`.
+    fn face_sets<F: AsRef<[usize]>>(
+        names: &[&str],
+        sets: &NodeSets,
+        face_set: impl Fn(&str) -> Vec<(usize, usize)>,
+        face_nodes: impl Fn(usize, usize) -> F,
+    ) -> Vec<(String, Faces)> {
+        names
             .iter()
-            .filter(|n| m.node_sets.contains_key(**n))
+            .filter(|n| sets.contains_key(n))
             .map(|n| {
-                let faces = m
-                    .face_set(n)
+                let faces = face_set(n)
                     .into_iter()
-                    .map(|(e, k)| (e, k, vec![m.elements[e][k], m.elements[e][(k + 1) % 4]]))
+                    .map(|(e, f)| (e, f, face_nodes(e, f).as_ref().to_vec()))
                     .collect();
                 (n.to_string(), faces)
             })
-            .collect();
+            .collect()
+    }
+
+    fn quad(m: &QuadMesh) -> View {
         View {
             dim: 2,
             points: m.nodes.iter().map(|p| [p[0], p[1], 0.0]).collect(),
             cells: m.elements.iter().map(|e| e.to_vec()).collect(),
             node_sets: m.node_sets.clone(),
-            face_sets,
-            scaled_jacobian: m
-                .elements
-                .iter()
-                .map(|el| quad_figures(el.map(|n| m.nodes[n])).0)
-                .collect(),
+            grid: m.grid,
+            layers: None,
+            face_sets: View::face_sets(
+                &FACE_SETS_2D,
+                &m.node_sets,
+                |n| m.face_set(n),
+                |e, f| m.face_nodes(e, f),
+            ),
+            scaled_jacobian: quad_elements(m).iter().map(|f| f.0).collect(),
         }
     }
 
     fn hex(m: &HexMesh) -> View {
-        let face_sets = FACE_SETS_3D
-            .iter()
-            .filter(|n| m.node_sets.contains_key(**n))
-            .map(|n| {
-                let faces = m
-                    .face_set(n)
-                    .into_iter()
-                    .map(|(e, f)| {
-                        (
-                            e,
-                            f,
-                            HEX_FACES[f].iter().map(|&i| m.elements[e][i]).collect(),
-                        )
-                    })
-                    .collect();
-                (n.to_string(), faces)
-            })
-            .collect();
         View {
             dim: 3,
             points: m.nodes.clone(),
             cells: m.elements.iter().map(|e| e.to_vec()).collect(),
             node_sets: m.node_sets.clone(),
-            face_sets,
-            scaled_jacobian: m
-                .elements
-                .iter()
-                .map(|el| hex_figures(el.map(|n| m.nodes[n])).0)
-                .collect(),
+            grid: m.grid,
+            layers: m.layers,
+            face_sets: View::face_sets(
+                &FACE_SETS_3D,
+                &m.node_sets,
+                |n| m.face_set(n),
+                |e, f| m.face_nodes(e, f),
+            ),
+            scaled_jacobian: hex_elements(m).iter().map(|f| f.0).collect(),
         }
     }
 }

@@ -1,0 +1,110 @@
+//! The boundary of a plane mesh as values the wear stage uses: the ordered
+//! loop of boundary nodes (the outline) and the node normals of Eq. 51.
+
+use super::QuadMesh;
+use crate::geometry::Contour;
+use std::collections::HashMap;
+
+/// Boundary nodes in counter-clockwise order (boundary element faces
+/// chained end to start), starting at the smallest boundary node id; `None`
+/// if the boundary is not one loop.
+pub fn boundary_nodes(mesh: &QuadMesh) -> Option<Vec<usize>> {
+    let faces = mesh.boundary_faces();
+    let next: HashMap<usize, usize> = faces
+        .iter()
+        .map(|&(e, k)| {
+            let [a, b] = mesh.face_nodes(e, k);
+            (a, b)
+        })
+        .collect();
+    let start = *next.keys().min()?;
+    let mut ids = vec![start];
+    let mut n = next[&start];
+    while n != start {
+        if ids.len() > faces.len() {
+            return None;
+        }
+        ids.push(n);
+        n = *next.get(&n)?;
+    }
+    (ids.len() == faces.len()).then_some(ids)
+}
+
+/// The mesh's boundary as a closed counter-clockwise polygon of its nodes
+/// ([`boundary_nodes`]), `None` if the boundary is not one loop.
+pub fn outline(mesh: &QuadMesh) -> Option<Contour> {
+    boundary_nodes(mesh).map(|ids| Contour::new(ids.iter().map(|&n| mesh.nodes[n]).collect()))
+}
+
+/// Unit outward normals of the nodes of the node set `set` in the
+/// configuration `x` (one point per mesh node: reference or current
+/// coordinates), as `(node, n_i)` in the order of the set. As for Eq. 51
+/// (Hartung et al. 2021): "n_i is obtained by averaging the normal vectors
+/// of all element faces that are connected to node i and belong to the
+/// contact surface", i.e. `n_i = sum_f n_f / |sum_f n_f|` over the boundary
+/// faces `f` of the set at node `i`, `n_f` the unit outward normal of face
+/// `f` (for counter-clockwise elements, the edge a -> b turned clockwise).
+/// A node of the set with no such face is left out.
+pub fn node_normals(mesh: &QuadMesh, x: &[[f64; 2]], set: &str) -> Vec<(usize, [f64; 2])> {
+    let mut sum: HashMap<usize, [f64; 2]> = HashMap::new();
+    for (e, k) in mesh.face_set(set) {
+        let [a, b] = mesh.face_nodes(e, k);
+        let t = [x[b][0] - x[a][0], x[b][1] - x[a][1]];
+        let l = t[0].hypot(t[1]);
+        if !(l > 0.0) {
+            continue;
+        }
+        let n = [t[1] / l, -t[0] / l];
+        for node in [a, b] {
+            let s = sum.entry(node).or_insert([0.0; 2]);
+            s[0] += n[0];
+            s[1] += n[1];
+        }
+    }
+    mesh.node_set(set)
+        .unwrap_or(&[])
+        .iter()
+        .filter_map(|&i| {
+            let s = sum.get(&i)?;
+            let l = s[0].hypot(s[1]);
+            (l > 0.0).then(|| (i, [s[0] / l, s[1] / l]))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The outline of a structured rectangle has every boundary node once,
+    /// counter-clockwise, enclosing l x h.
+    #[test]
+    fn rectangle_outline() {
+        let m = QuadMesh::rectangle(30.0, 11.245, 25, 9);
+        let c = outline(&m).unwrap();
+        assert_eq!(c.points.len(), 2 * (25 + 9));
+        assert!((c.signed_area() - 30.0 * 11.245).abs() < 1e-9);
+        assert_eq!(boundary_nodes(&m).unwrap()[..3], [0, 1, 2]);
+    }
+
+    /// Normals of the bottom of a rectangle point down (-y), the corner
+    /// nodes included (only bottom faces are averaged); on a sheared
+    /// configuration they follow the current faces.
+    #[test]
+    fn bottom_normals_point_down_and_follow_the_configuration() {
+        let m = QuadMesh::rectangle(30.0, 10.0, 6, 2);
+        let n = node_normals(&m, &m.nodes, "bottom");
+        assert_eq!(n.len(), 7);
+        assert!(n.iter().all(|(_, v)| v[0] == 0.0 && v[1] == -1.0), "{n:?}");
+        // Tilt the bottom: y -> y + 0.1 x on the bottom nodes.
+        let mut x = m.nodes.clone();
+        for &i in m.node_set("bottom").unwrap() {
+            x[i][1] += 0.1 * x[i][0];
+        }
+        let l = 0.1f64.hypot(1.0);
+        for (_, v) in node_normals(&m, &x, "bottom") {
+            assert!((v[0] - 0.1 / l).abs() < 1e-12 && (v[1] + 1.0 / l).abs() < 1e-12);
+        }
+        assert!(node_normals(&m, &m.nodes, "nothing").is_empty());
+    }
+}
