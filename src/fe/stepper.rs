@@ -11,7 +11,7 @@ use super::cursor::{Predictor, StepStart};
 use super::record::{converged, Solution};
 use super::state::{IncrementRecord, State};
 use super::steps::{Step, Vertical};
-use super::system::{norm2, norm_inf, Control, Evaluation, Loads, System};
+use super::system::{norm2, norm_inf, Control, Evaluation, Held, Loads, System};
 
 /// Why an increment failed.
 #[derive(Debug, Clone, Copy)]
@@ -154,17 +154,14 @@ impl<'s> Stepper<'s> {
         let mut max_solve_iterations = 0;
         let max_pen = loop {
             counts.augmentations += 1;
-            self.assemble_start(&mut x, &mut predicted, base, &loads, &lambda, &mut ev)?;
+            let held = Held {
+                loads: &loads,
+                base,
+                lambda: &lambda,
+            };
+            self.assemble_start(&mut x, &mut predicted, held, &mut ev)?;
             let it = self
-                .newton(
-                    &mut x,
-                    &mut ev,
-                    &mut trial,
-                    base,
-                    &loads,
-                    &lambda,
-                    &mut counts,
-                )
+                .newton(&mut x, &mut ev, &mut trial, held, &mut counts)
                 .inspect_err(|_| *newton_total += counts.iterations)?;
             max_solve_iterations = max_solve_iterations.max(it);
             let (pen, new_lambda) = self.uzawa(&x, &lambda);
@@ -211,19 +208,18 @@ impl<'s> Stepper<'s> {
         &self,
         x: &mut Iterate,
         predicted: &mut bool,
-        base: &State,
-        loads: &Loads,
-        lambda: &[(f64, f64)],
+        held: Held,
         ev: &mut Evaluation,
     ) -> Result<(), Attempt> {
         let sys = &self.system;
-        let mut r = sys.assemble(&x.u, x.ys, loads, base, lambda, ev);
+        let (loads, base) = (held.loads, held.base);
+        let mut r = sys.assemble(&x.u, x.ys, held, ev);
         if r.is_err() && *predicted {
             x.u.copy_from_slice(&base.u);
             if let Control::Force(_) = loads.control {
                 x.ys = base.ys;
             }
-            r = sys.assemble(&x.u, x.ys, loads, base, lambda, ev);
+            r = sys.assemble(&x.u, x.ys, held, ev);
         }
         *predicted = false;
         r.map_err(|(element, det_f)| Attempt::Inverted { element, det_f })?;
@@ -247,18 +243,16 @@ impl<'s> Stepper<'s> {
     /// Newton iterations at fixed multipliers until ‖R‖_∞ is below the
     /// tolerance; returns the number of iterations of this solve. `ev` holds
     /// the evaluation at the iterate on entry and on return.
-    #[allow(clippy::too_many_arguments)]
     fn newton(
         &self,
         x: &mut Iterate,
         ev: &mut Evaluation,
         trial: &mut Evaluation,
-        base: &State,
-        loads: &Loads,
-        lambda: &[(f64, f64)],
+        held: Held,
         counts: &mut Counts,
     ) -> Result<usize, Attempt> {
         let sys = &self.system;
+        let (loads, base) = (held.loads, held.base);
         let mut rnorm = norm_inf(&ev.res);
         let mut it = 0;
         while rnorm > sys.tolerance(loads.load, &ev.fint) {
@@ -276,15 +270,15 @@ impl<'s> Stepper<'s> {
                     iterations: counts.iterations,
                 });
             }
-            let alpha = self
-                .line_search(x, &du, ev, trial, base, loads, lambda)
-                .map_err(|inverted| match inverted {
-                    Some((element, det_f)) => Attempt::Inverted { element, det_f },
-                    None => Attempt::Diverged {
-                        residual: rnorm,
-                        iterations: counts.iterations,
-                    },
-                })?;
+            let alpha =
+                self.line_search(x, &du, ev, trial, held)
+                    .map_err(|inverted| match inverted {
+                        Some((element, det_f)) => Attempt::Inverted { element, det_f },
+                        None => Attempt::Diverged {
+                            residual: rnorm,
+                            iterations: counts.iterations,
+                        },
+                    })?;
             let rn = norm_inf(&ev.res);
             // Round-off floor: a correction below 1e-12 of the element size
             // with a residual near the tolerance is converged.
@@ -322,16 +316,13 @@ impl<'s> Stepper<'s> {
     /// raise the residual transiently). On acceptance the iterate and `ev`
     /// are updated and α is returned; otherwise the last inverted element,
     /// if any.
-    #[allow(clippy::too_many_arguments)]
     fn line_search(
         &self,
         x: &mut Iterate,
         du: &[f64],
         ev: &mut Evaluation,
         trial: &mut Evaluation,
-        base: &State,
-        loads: &Loads,
-        lambda: &[(f64, f64)],
+        held: Held,
     ) -> Result<f64, Option<(usize, f64)>> {
         let sys = &self.system;
         let r2 = norm2(&ev.res);
@@ -350,7 +341,7 @@ impl<'s> Stepper<'s> {
                 }
             }
             let yt = x.ys + alpha * du[sys.topology.eq_s];
-            match sys.assemble(&ut, yt, loads, base, lambda, trial) {
+            match sys.assemble(&ut, yt, held, trial) {
                 Ok(()) => {
                     let r2t = norm2(&trial.res);
                     let growth = if ls == 0 {

@@ -41,6 +41,17 @@ pub(crate) struct Loads {
     pub dt: f64,
 }
 
+/// What a Newton solve holds fixed: the increment's loads, the committed
+/// state it starts from (material and contact history) and the
+/// augmented-Lagrangian multipliers (counter surface, mount face) of the
+/// current Uzawa iteration.
+#[derive(Clone, Copy)]
+pub(crate) struct Held<'a> {
+    pub loads: &'a Loads,
+    pub base: &'a State,
+    pub lambda: &'a [(f64, f64)],
+}
+
 /// One evaluation of the system: tangent values on the pattern, residual of
 /// the equations, internal force on every dof and the trial material history.
 #[derive(Debug, Clone)]
@@ -130,22 +141,20 @@ impl<'s> System<'s> {
     }
 
     /// Assemble residual, internal force and tangent at (u, y_s) into `ev`,
-    /// with the multipliers `lambda` (counter surface, mount) held fixed;
-    /// returns the first inverted element and its det F.
+    /// with the loads, history and multipliers of `held`; returns the first
+    /// inverted element and its det F.
     pub fn assemble(
         &self,
         u: &[f64],
         ys: f64,
-        loads: &Loads,
-        base: &State,
-        lambda: &[(f64, f64)],
+        held: Held,
         ev: &mut Evaluation,
     ) -> Result<(), (usize, f64)> {
         ev.values.iter_mut().for_each(|v| *v = 0.0);
         ev.res.iter_mut().for_each(|v| *v = 0.0);
         ev.fint.iter_mut().for_each(|v| *v = 0.0);
-        self.assemble_elements(u, loads.dt, base, ev)?;
-        self.assemble_contact(u, ys, loads, base, lambda, ev);
+        self.assemble_elements(u, held.loads.dt, held.base, ev)?;
+        self.assemble_contact(u, ys, held, ev);
         Ok(())
     }
 
@@ -205,15 +214,12 @@ impl<'s> System<'s> {
 
     /// Contact forces of the counter surface and the mount face, and the
     /// counter surface's equation (force or position control).
-    fn assemble_contact(
-        &self,
-        u: &[f64],
-        ys: f64,
-        loads: &Loads,
-        base: &State,
-        lambda: &[(f64, f64)],
-        ev: &mut Evaluation,
-    ) {
+    fn assemble_contact(&self, u: &[f64], ys: f64, held: Held, ev: &mut Evaluation) {
+        let Held {
+            loads,
+            base,
+            lambda,
+        } = held;
         let topo = self.topology;
         let s = topo.eq_s;
         let pss = topo.pattern.position(s, s);
