@@ -15,7 +15,6 @@ use super::stepper::{Attempt, Stepper};
 use super::steps::Step;
 use serde::Serialize;
 use std::borrow::Cow;
-use std::time::Instant;
 
 /// Summary of one step (`result.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,8 +37,6 @@ pub struct StepSummary {
     pub compression_mm: f64,
     /// Contact pressure at the bottom centre node (MPa).
     pub center_pressure_mpa: f64,
-    /// Wall time (s).
-    pub wall_s: f64,
     /// Whether the step reached its end.
     pub completed: bool,
 }
@@ -102,7 +99,6 @@ impl<'a> Solver<'a> {
             if !(resuming && si == first) {
                 cursor.begin_step(si, step, &state);
             }
-            let t0 = Instant::now();
             let (increments, newton, end) =
                 self.run_step(step, &mut state, &mut cursor, &mut reference, observer);
             let summary = StepSummary {
@@ -114,7 +110,6 @@ impl<'a> Solver<'a> {
                 tangential_force_n: cursor.tangential_force_n,
                 compression_mm: state.u[2 * self.centre_node() + 1],
                 center_pressure_mpa: cursor.centre_pressure_mpa,
-                wall_s: t0.elapsed().as_secs_f64(),
                 completed: !matches!(end, Some(StepEnd::Failed(_))) && cursor.step_done(step),
             };
             summaries.push(summary);
@@ -162,7 +157,6 @@ impl<'a> Solver<'a> {
             let stepper = Stepper {
                 system: self.system(reference),
                 direction: self.sliding_direction(),
-                trace: self.trace(),
             };
             let tau = cursor.tau_s + dt;
             let inc = match stepper.increment(

@@ -61,8 +61,6 @@ pub struct Solver<'a> {
     reference: Reference,
     /// d = ±1: the counter surface moves in d·x ([`Model::sliding_direction`]).
     direction: f64,
-    /// Trace Newton iterations on stderr (`TREADWEAR_FE_TRACE` set).
-    trace: bool,
 }
 
 impl<'a> Solver<'a> {
@@ -143,7 +141,6 @@ impl<'a> Solver<'a> {
             topology,
             reference,
             direction,
-            trace: std::env::var_os("TREADWEAR_FE_TRACE").is_some(),
         })
     }
 
@@ -189,10 +186,6 @@ impl<'a> Solver<'a> {
 
     pub(crate) fn system<'s>(&'s self, reference: &'s Reference) -> System<'s> {
         System::new(self.model, &self.params, &self.topology, reference)
-    }
-
-    pub(crate) fn trace(&self) -> bool {
-        self.trace
     }
 
     /// Index of the bottom centre node among the contact candidates.

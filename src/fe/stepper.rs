@@ -49,8 +49,6 @@ pub(crate) struct Stepper<'s> {
     pub system: System<'s>,
     /// d = ±1: the counter surface moves in d·x.
     pub direction: f64,
-    /// Print every Newton iteration to stderr (`TREADWEAR_FE_TRACE`).
-    pub trace: bool,
 }
 
 impl<'s> Stepper<'s> {
@@ -223,20 +221,6 @@ impl<'s> Stepper<'s> {
         }
         *predicted = false;
         r.map_err(|(element, det_f)| Attempt::Inverted { element, det_f })?;
-        if self.trace {
-            let res = &ev.res;
-            let imax = (0..res.len())
-                .max_by(|&a, &b| res[a].abs().partial_cmp(&res[b].abs()).unwrap())
-                .unwrap();
-            let dof = sys.topology.eq.iter().position(|e| *e == Some(imax));
-            eprintln!(
-                "  t={:.6e} dt={:.3e} it=0 |R|={:.3e} at eq {imax} dof {dof:?} mu={}",
-                base.time_s + loads.dt,
-                loads.dt,
-                norm_inf(res),
-                loads.mu
-            );
-        }
         Ok(())
     }
 
@@ -252,7 +236,7 @@ impl<'s> Stepper<'s> {
         counts: &mut Counts,
     ) -> Result<usize, Attempt> {
         let sys = &self.system;
-        let (loads, base) = (held.loads, held.base);
+        let loads = held.loads;
         let mut rnorm = norm_inf(&ev.res);
         let mut it = 0;
         while rnorm > sys.tolerance(loads.load, &ev.fint) {
@@ -295,16 +279,6 @@ impl<'s> Stepper<'s> {
                 });
             }
             rnorm = rn;
-            if self.trace {
-                eprintln!(
-                    "  t={:.6e} dt={:.3e} aug={} it={it} alpha={alpha} |R|={rn:.3e} tol={:.3e} ys={:.6}",
-                    base.time_s + loads.dt,
-                    loads.dt,
-                    counts.augmentations,
-                    sys.tolerance(loads.load, &ev.fint),
-                    x.ys
-                );
-            }
         }
         Ok(it)
     }

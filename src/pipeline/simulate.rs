@@ -85,12 +85,62 @@ pub struct SimulateResult {
     /// Direction of the counter surface's motion: "+x" or "-x" (from the
     /// leading towards the trailing side).
     pub sliding_direction: String,
-    /// Step summaries.
-    pub steps: Vec<StepSummary>,
+    /// Step summaries with their wall times.
+    pub steps: Vec<StepReport>,
     /// Total wall time (s).
     pub wall_s: f64,
     /// The program (Table 4 inputs).
     pub program: TestProgram,
+}
+
+/// A step's summary and the wall time it took, measured here (the solver
+/// reads no clock): from the end of the previous step (or the start of the
+/// run) to the step's last converged increment.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepReport {
+    /// What the solver reports of the step.
+    #[serde(flatten)]
+    pub summary: StepSummary,
+    /// Wall time (s).
+    pub wall_s: f64,
+}
+
+impl std::ops::Deref for StepReport {
+    type Target = StepSummary;
+    fn deref(&self) -> &StepSummary {
+        &self.summary
+    }
+}
+
+/// Run `steps` with `solver` from its initial state and time each step by
+/// the solver's progress reports: returns the simulation, the wall time of
+/// each step (in the order of `sim.steps`) and of the whole run (s).
+pub fn run_timed(solver: &Solver, steps: &[Step]) -> (Simulation, Vec<f64>, f64) {
+    let t0 = std::time::Instant::now();
+    // (step name, time of its last converged increment since t0)
+    let mut last: Vec<(String, f64)> = Vec::new();
+    let sim = solver.run(steps, solver.initial_state(), &mut |name, _| {
+        let now = t0.elapsed().as_secs_f64();
+        match last.last_mut() {
+            Some((n, t)) if n == name => *t = now,
+            _ => last.push((name.to_string(), now)),
+        }
+    });
+    let total = t0.elapsed().as_secs_f64();
+    let mut prev = 0.0;
+    let walls = sim
+        .steps
+        .iter()
+        .map(|st| match last.iter().find(|(n, _)| *n == st.name) {
+            Some(&(_, t)) => {
+                let w = t - prev;
+                prev = t;
+                w
+            }
+            None => 0.0,
+        })
+        .collect();
+    (sim, walls, total)
 }
 
 /// Read a block mesh file (Abaqus `.inp`, as written by `treadwear mesh`).
@@ -189,9 +239,7 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
         ..req.solver.clone()
     };
     let solver = Solver::new(&model, params)?;
-    let t0 = std::time::Instant::now();
-    let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
-    let wall = t0.elapsed().as_secs_f64();
+    let (sim, step_walls, wall) = run_timed(&solver, &steps);
     let result = SimulateResult {
         status: sim.status(),
         error: sim.failure.as_ref().map(|e| e.to_string()),
@@ -214,7 +262,15 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
             "-x"
         }
         .into(),
-        steps: sim.steps.clone(),
+        steps: sim
+            .steps
+            .iter()
+            .zip(step_walls)
+            .map(|(summary, wall_s)| StepReport {
+                summary: summary.clone(),
+                wall_s,
+            })
+            .collect(),
         wall_s: wall,
         program,
     };
@@ -327,9 +383,8 @@ pub fn run_without_frames(model: &Model, steps: &[Step]) -> Result<(Simulation, 
             ..Params::default()
         },
     )?;
-    let t0 = std::time::Instant::now();
-    let sim = solver.run(steps, solver.initial_state(), &mut |_, _| {});
-    Ok((sim, t0.elapsed().as_secs_f64()))
+    let (sim, _, wall) = run_timed(&solver, steps);
+    Ok((sim, wall))
 }
 
 /// Run treadwear and CalculiX on the frictionless compression of the glued
