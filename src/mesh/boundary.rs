@@ -51,7 +51,7 @@ pub fn node_normals(mesh: &QuadMesh, x: &[[f64; 2]], set: &str) -> Vec<(usize, [
         let [a, b] = mesh.face_nodes(e, k);
         let t = [x[b][0] - x[a][0], x[b][1] - x[a][1]];
         let l = t[0].hypot(t[1]);
-        if !(l > 0.0) {
+        if l.is_nan() || l <= 0.0 {
             continue;
         }
         let n = [t[1] / l, -t[0] / l];

@@ -18,12 +18,10 @@ pub fn apply_leading(
     mesh: &mut QuadMesh,
     option: LeadingOption,
 ) -> Result<(Side, String), MeshError> {
-    let current = mesh
-        .leading_side()
-        .ok_or_else(|| MeshError::NoLeadingSide {
-            leading_nodes: mesh.node_sets.leading.len(),
-            trailing_nodes: mesh.node_sets.trailing.len(),
-        })?;
+    let current = mesh.leading_side().ok_or(MeshError::NoLeadingSide {
+        leading_nodes: mesh.node_sets.leading.len(),
+        trailing_nodes: mesh.node_sets.trailing.len(),
+    })?;
     let want = match option {
         LeadingOption::Auto => {
             let d = super::outline(mesh).and_then(|c| detect(&c, &OrientParams::default()).ok());
