@@ -194,17 +194,34 @@ pub struct BlockKeys {
     pub density_g_per_mm3: Option<f64>,
 }
 
+/// campaign.toml's path and text, read once.
+struct Source {
+    file: PathBuf,
+    text: String,
+}
+
+impl Source {
+    fn read(dir: &Path) -> Result<(Source, CampaignToml)> {
+        let file = dir.join("campaign.toml");
+        let text = read_text(&file)?;
+        let raw = parse_toml(&text, &file)?;
+        Ok((Source { file, text }, raw))
+    }
+
+    fn doc(&self) -> Doc<'_> {
+        Doc {
+            file: &self.file,
+            text: &self.text,
+        }
+    }
+}
+
 impl CampaignFile {
     /// Read the `[block]` keys of `<dir>/campaign.toml`, each validated if
     /// given; `None` if the file has no `[block]`. Unknown keys are errors.
     pub fn read_block(dir: &Path) -> Result<Option<BlockKeys>> {
-        let file = dir.join("campaign.toml");
-        let text = read_text(&file)?;
-        let doc = Doc {
-            file: &file,
-            text: &text,
-        };
-        let raw: CampaignToml = parse_toml(&text, &file)?;
+        let (src, raw) = Source::read(dir)?;
+        let doc = src.doc();
         let Some(b) = raw.block else {
             return Ok(None);
         };
@@ -218,13 +235,8 @@ impl CampaignFile {
     /// Read and validate `<dir>/campaign.toml` (the material by path is read
     /// relative to `dir`).
     pub fn read(dir: &Path) -> Result<CampaignFile> {
-        let file = dir.join("campaign.toml");
-        let text = read_text(&file)?;
-        let doc = Doc {
-            file: &file,
-            text: &text,
-        };
-        let raw: CampaignToml = parse_toml(&text, &file)?;
+        let (src, raw) = Source::read(dir)?;
+        let doc = src.doc();
         let block = Block::from_toml(&doc, &doc.table("block", raw.block)?)?;
         let rig = Rig::from_toml(&doc, &doc.table("rig", raw.rig)?)?;
         let m = doc.table("material", raw.material)?;
@@ -232,7 +244,7 @@ impl CampaignFile {
             Some(toml::Value::String(rel)) if m.len() == 1 => MaterialFile::read(&dir.join(rel))?,
             Some(toml::Value::String(_)) => {
                 return Err(ConfigError::Invalid {
-                    file: file.clone(),
+                    file: src.file.clone(),
                     reason: "`[material]` has `file` and inline keys: use one or the other".into(),
                 }
                 .into())
@@ -242,7 +254,7 @@ impl CampaignFile {
                     .value("material.file", v, "must be a string path")
                     .into())
             }
-            None => MaterialFile::parse(&text, &file)?,
+            None => MaterialFile::parse(&src.text, &src.file)?,
         };
         Ok(CampaignFile {
             block,
