@@ -21,6 +21,7 @@ pub mod identify;
 pub mod material;
 pub mod mesh;
 pub mod photo;
+pub mod rng;
 pub mod synth;
 
 pub mod bench;

@@ -9,18 +9,18 @@ use image::{GrayImage, Luma};
 use treadwear::photo::align::warp::sample_bilinear;
 use treadwear::photo::align::Affine2;
 
-/// Deterministic generator (SplitMix64).
-pub struct Rng(pub u64);
+/// Deterministic test data: the crate's SplitMix64 stream started from a
+/// raw state, with a Box-Muller normal.
+pub struct Rng(treadwear::rng::Rng);
 impl Rng {
+    pub fn new(state: u64) -> Self {
+        Rng(treadwear::rng::Rng::from_state(state))
+    }
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.uniform()
     }
     pub fn normal(&mut self) -> f64 {
         let u = self.unit().max(1e-12);
@@ -32,7 +32,7 @@ impl Rng {
 /// A scene texture: smoothed noise plus dark rectangles and lines ("print
 /// and ruler marks"), `w` x `h` px.
 pub fn scene(w: u32, h: u32, seed: u64) -> GrayImage {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let noise = GrayImage::from_fn(w, h, |_, _| Luma([(rng.next_u64() >> 56) as u8]));
     let mut img = imageproc::filter::gaussian_blur_f32(&noise, 1.5);
     // Stretch the blurred noise to 60..200 grey levels.
@@ -64,7 +64,7 @@ pub fn scene(w: u32, h: u32, seed: u64) -> GrayImage {
 /// `cam(p)`; each pixel averages 2 x 2 bilinear samples (sensor area), plus
 /// Gaussian noise of `sigma` grey levels.
 pub fn photo(scene: &GrayImage, cam: &Affine2, w: u32, h: u32, sigma: f64, seed: u64) -> GrayImage {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     GrayImage::from_fn(w, h, |x, y| {
         let mut s = 0.0;
         for (dx, dy) in [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)] {
@@ -157,7 +157,7 @@ fn descriptors_are_rotation_invariant() {
 #[test]
 fn ransac_recovers_transform_with_half_outliers() {
     let truth = Affine2::similarity(1.015, 0.04, 25.0, -13.0);
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut src = Vec::new();
     let mut dst = Vec::new();
     for k in 0..200 {
@@ -347,7 +347,7 @@ fn lens_correspondences(
         similarity: s,
         lens: *lens,
     };
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let (mut pairs, mut outlier) = (Vec::new(), Vec::new());
     while pairs.len() < 300 {
         let p = [20.0 + rng.unit() * 2360.0, 20.0 + rng.unit() * 1760.0];
@@ -454,7 +454,7 @@ fn joint_fit_on_undistorted_data_is_within_two_standard_errors() {
         assert!(f.k1_se < 1e-4);
     }
     // no motion: D(U(x)) = x for every k1
-    let mut rng = Rng(44);
+    let mut rng = Rng::new(44);
     let pairs: Vec<([f64; 2], [f64; 2])> = (0..100)
         .map(|k| {
             let p = [(k % 10) as f64 * 240.0 + 3.0, (k / 10) as f64 * 180.0 + 5.0];

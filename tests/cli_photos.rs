@@ -175,13 +175,8 @@ fn different_scenes_exit_2() {
     std::fs::create_dir_all(&work).unwrap();
     // An unrelated scene of the same size: smoothed random texture.
     let (w, h) = image::image_dimensions(dir.join("before.png")).unwrap();
-    let mut s = 0x1234_5678_9abc_def0u64;
-    let noise = image::GrayImage::from_fn(w, h, |_, _| {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        image::Luma([(s >> 56) as u8])
-    });
+    let mut rng = treadwear::rng::Rng::from_state(0x1234_5678_9abc_def0);
+    let noise = image::GrayImage::from_fn(w, h, |_, _| image::Luma([(rng.next_u64() >> 56) as u8]));
     let other = imageproc::filter::gaussian_blur_f32(&noise, 1.5);
     let other_path = work.join("other.png");
     image::DynamicImage::ImageLuma8(other)

@@ -15,20 +15,14 @@ use std::f64::consts::PI;
 use treadwear::identify::prony::eq38_error;
 use treadwear::identify::{fit_prony, master_curve, MasterPoint, PronyFitParams};
 use treadwear::material::{Prony, PAPER_C10, PAPER_NU};
+use treadwear::rng::Rng;
 
-struct SplitMix(u64);
-impl SplitMix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// The crate's SplitMix64 stream with a Box-Muller normal.
+struct Noise(Rng);
+impl Noise {
     fn normal(&mut self) -> f64 {
-        let u1 = self.next().max(1e-300);
-        let u2 = self.next();
+        let u1 = self.0.uniform().max(1e-300);
+        let u2 = self.0.uniform();
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
     }
 }
@@ -41,7 +35,7 @@ fn master_curve_from_table_2_with_2_percent_noise_is_fitted_back() {
         .map(|i| 10f64.powf(-3.0 + i as f64 / 10.0))
         .collect();
     let clean = master_curve(&truth, e0, &freqs);
-    let mut rng = SplitMix(20210113);
+    let mut rng = Noise(Rng::from_state(20210113));
     let noisy: Vec<MasterPoint> = clean
         .iter()
         .map(|p| MasterPoint {

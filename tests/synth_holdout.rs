@@ -157,7 +157,7 @@ fn the_holdout_board_is_one_scene_through_two_cameras() {
     );
     let inv = treadwear::synth::transform::mat_inv(&t.block_to_before_px).unwrap();
     let lens = t.lens.unwrap();
-    let mut rng = treadwear::synth::rng::Rng::new(5);
+    let mut rng = treadwear::rng::Rng::new(5);
     let (mut diffs, mut diffs_off, mut diffs_s) = (Vec::new(), Vec::new(), Vec::new());
     while diffs.len() < 3000 {
         let c = rng.range(30.0, w as f64 - 30.0).round();
@@ -341,7 +341,7 @@ fn demosaicing_a_flat_colour_returns_it_exactly() {
 #[test]
 fn the_psf_conserves_total_intensity() {
     let (w, h) = (60, 48);
-    let mut rng = treadwear::synth::rng::Rng::new(9);
+    let mut rng = treadwear::rng::Rng::new(9);
     let mut buf = vec![0.0f32; 3 * w * h];
     for r in 10..h - 10 {
         for c in 10..w - 10 {

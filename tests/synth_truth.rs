@@ -306,7 +306,7 @@ fn the_board_is_one_scene_seen_through_two_cameras() {
     let pair = render_pair(&spec).unwrap();
     let t = &pair.truth;
     let [w, h] = t.image_size_px;
-    let mut rng = treadwear::synth::rng::Rng::new(5);
+    let mut rng = treadwear::rng::Rng::new(5);
     let mut diffs = Vec::new();
     let mut diffs_off = Vec::new();
     while diffs.len() < 3000 {

@@ -1206,14 +1206,9 @@ mod tests {
     fn glued_top_is_exact_with_sharp_corners_on_the_sides() {
         let (l, h, d, sigma) = (30.0, 11.0, 0.025, 0.005);
         let lean = 1f64.to_radians().tan();
-        let mut rng = 12345u64;
+        let mut rng = crate::rng::Rng::from_state(12345);
         let mut normal = || {
-            let mut u = || {
-                rng ^= rng << 13;
-                rng ^= rng >> 7;
-                rng ^= rng << 17;
-                (rng >> 11) as f64 / (1u64 << 53) as f64 + 1e-12
-            };
+            let mut u = || rng.uniform() + 1e-12;
             let (a, b) = (u(), u());
             (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
         };

@@ -147,15 +147,8 @@ pub fn noisy_master_curve(
     rel_sigma: f64,
     seed: u64,
 ) -> Vec<MasterPoint> {
-    let mut state = seed;
-    let mut uniform = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = crate::rng::Rng::from_state(seed);
+    let mut uniform = move || rng.uniform();
     let mut normal = move || {
         let u1 = uniform().max(1e-300);
         let u2 = uniform();

@@ -1,6 +1,17 @@
 //! A small synthetic side photo with known geometry, for the unit and CLI
-//! tests of this stage (the project's full generator with ground truth is
-//! `crate::synth`). Deterministic: same parameters, same image.
+//! tests of this stage. Deterministic: same parameters, same image.
+//!
+//! The project's full generator with ground truth is `crate::synth`; this
+//! one is kept apart on purpose, because it is a different tool. `synth`
+//! renders a physical scene in mm through a camera (board, ruler, mount,
+//! glue, an analytic worn outline, megapixel photos with their truth); the
+//! tests here need a 360 x 220 px picture in pixel coordinates whose block
+//! the test sets directly (side columns, top and bottom rows, corner radius,
+//! particle columns, shadow strength) and queries exactly ([`Scene::in_block`],
+//! [`Scene::distance_to_outline`]), rendered in milliseconds. And the photo
+//! stage, the most upstream one, must not depend on `synth`, which builds on
+//! the stages downstream of it (`geometry`). Its noise comes from the
+//! crate's generator, [`crate::rng::Rng`].
 
 use super::GrayF32;
 use image::RgbImage;
@@ -155,13 +166,8 @@ impl Scene {
                 *c = super::gaussian(c, self.blur);
             }
         }
-        let mut state: u64 = 0x9E3779B97F4A7C15;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::rng::Rng::from_state(0x9E37_79B9_7F4A_7C15);
+        let mut uniform = move || rng.uniform();
         let mut img = RgbImage::new(w, h);
         for r in 0..h {
             for c in 0..w {

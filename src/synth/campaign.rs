@@ -23,9 +23,9 @@
 //!   cannot (and that the paper's non-linear fit a_w = 1.234 absorbs);
 //!   means carry 2.5 % noise (five repetitions of a 12 % scatter).
 
-use super::rng::Rng;
 use super::spec::CaseSpec;
 use super::truth::Truth;
+use crate::rng::Rng;
 use std::fmt::Write;
 
 /// Pressures of the test grid, N/mm^2 (Section 3.1).

@@ -34,13 +34,13 @@
 
 use super::optics::{apply_psf, Lens, Psf, Tone};
 use super::render::PhotoFrame;
-use super::rng::Rng;
 use super::scene::Scene;
 use super::sensor::{add_sensor_noise, chroma_subsample_420, demosaic_bilinear, mosaic_rggb};
 use super::shape::Bottom;
 use super::spec::{CaseSpec, FIELD_MM};
 use super::transform::{apply, Mat3};
 use crate::error::{Error, Result};
+use crate::rng::Rng;
 use image::RgbImage;
 use serde::{Deserialize, Serialize};
 

@@ -19,6 +19,8 @@
 //!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
 //! - [`campaign`]: friction and wear characteristics, material file and
 //!   validation tests of a sample campaign (`FORMATS.md`).
+//!
+//! The random draws come from the crate's generator, [`crate::rng::Rng`].
 
 pub mod campaign;
 pub mod holdout;
@@ -28,7 +30,6 @@ pub mod nuisance;
 pub mod optics;
 pub mod raster;
 pub mod render;
-pub mod rng;
 pub mod scene;
 pub mod sensor;
 pub mod shape;

@@ -5,7 +5,7 @@
 //! up to the camera, the lighting and the sensor noise: that is what makes the
 //! photo pair alignable, as a real board is.
 
-use super::rng::mix64;
+use crate::rng::mix64;
 
 /// Lattice hash in [-1, 1).
 #[inline]

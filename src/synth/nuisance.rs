@@ -1,8 +1,8 @@
 //! Optics and sensor: defocus, sensor noise and quantisation, JPEG.
 //! (Uneven lighting is applied while rendering, see `render`.)
 
-use super::rng::Rng;
 use crate::error::{Error, Result};
+use crate::rng::Rng;
 use image::RgbImage;
 
 /// Normalised Gaussian kernel of standard deviation `sigma` px, radius

@@ -23,13 +23,13 @@
 use super::imaging;
 use super::nuisance::{expose, gaussian_blur_rgb, jpeg_round_trip};
 use super::raster::coverage;
-use super::rng::Rng;
 use super::scene::Scene;
 use super::shape::{block_shapes, Bottom, ShapeParams};
 use super::spec::{CaseSpec, FIELD_MM};
 use super::transform::{apply, mat_inv, mat_mul, similarity_about, Mat3};
 use super::truth::Truth;
 use crate::error::{Error, Result};
+use crate::rng::Rng;
 use image::RgbImage;
 
 /// A rendered pair with its truth.

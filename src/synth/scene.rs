@@ -13,9 +13,9 @@
 //! its outline except the deliberate stuck particles.
 
 use super::noise::{fbm, Octave};
-use super::rng::Rng;
 use super::shape::BlockShapes;
 use super::spec::CaseSpec;
+use crate::rng::Rng;
 
 /// A signed-distance primitive, mm.
 #[derive(Debug, Clone, Copy)]

@@ -10,7 +10,7 @@
 //! crates have neither a CFA model nor a demosaicer, and `image`'s JPEG
 //! encoder writes 4:4:4 only.
 
-use super::rng::Rng;
+use crate::rng::Rng;
 use image::RgbImage;
 
 /// Colour of the RGGB filter at (column, row): 0 = red (even row, even

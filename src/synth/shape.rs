@@ -33,8 +33,8 @@
 //! not polygon areas; the dense polylines of the truth are samples of the same
 //! pieces with vertices at the extreme points.
 
-use super::rng::Rng;
 use crate::error::{Error, Result};
+use crate::rng::Rng;
 use std::f64::consts::{PI, TAU};
 
 /// The bottom curve `y = g(x)` (raw frame; `Piece::Curve` adds the x offset).

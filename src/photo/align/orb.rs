@@ -26,7 +26,7 @@
 //!   `count_ones` (one popcount per word), mutual cross-check and Lowe's
 //!   ratio test. imageproc's matcher is LSH-based and has neither check.
 
-use super::ransac::SplitMix64;
+use crate::rng::Rng;
 use image::GrayImage;
 use std::sync::OnceLock;
 
@@ -281,12 +281,12 @@ fn centroid_angle(img: &GrayImage, x: u32, y: u32) -> f64 {
 fn pattern() -> &'static [[f32; 4]; 256] {
     static P: OnceLock<[[f32; 4]; 256]> = OnceLock::new();
     P.get_or_init(|| {
-        let mut rng = SplitMix64(0x000b_b21e_f256);
+        let mut rng = Rng::from_state(0x000b_b21e_f256);
         let sigma = 31.0 / 5.0;
         let lim = (PATCH_RADIUS - 1) as f64;
         let mut point = || loop {
-            let u1 = rng.unit().max(1e-12);
-            let u2 = rng.unit();
+            let u1 = rng.uniform().max(1e-12);
+            let u2 = rng.uniform();
             let r = (-2.0 * u1.ln()).sqrt() * sigma;
             let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
             let (x, y) = (r * c, r * s);

@@ -7,6 +7,7 @@
 //! photo pair needs (coincident or collinear samples, scale out of range).
 
 use super::transform::Affine2;
+use crate::rng::Rng;
 
 /// Which transform family is estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -190,27 +191,6 @@ pub fn fit(model: Model, src: &[[f64; 2]], dst: &[[f64; 2]], w: Option<&[f64]>) 
     }
 }
 
-/// Small deterministic PRNG (SplitMix64) so runs are reproducible.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix64(pub u64);
-
-impl SplitMix64 {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub(crate) fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-    /// Uniform in [0, 1).
-    pub(crate) fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
@@ -272,7 +252,7 @@ pub fn ransac(src: &[[f64; 2]], dst: &[[f64; 2]], params: &RansacParams) -> Opti
         return None;
     }
     let thr2 = params.threshold * params.threshold;
-    let mut rng = SplitMix64(params.seed);
+    let mut rng = Rng::from_state(params.seed);
     let mut best: Option<(usize, Affine2)> = None;
     let mut needed = params.max_iterations;
     let mut it = 0;
@@ -283,7 +263,7 @@ pub fn ransac(src: &[[f64; 2]], dst: &[[f64; 2]], params: &RansacParams) -> Opti
         let mut idx = [0usize; 3];
         for k in 0..m {
             loop {
-                let c = rng.below(n);
+                let c = rng.below_mod(n);
                 if !idx[..k].contains(&c) {
                     idx[k] = c;
                     break;
