@@ -31,41 +31,26 @@
 //! them). With every option at its default (`Imaging::default()`) and no
 //! defocus and noise, this chain reproduces the standard renderer pixel for
 //! pixel (tested), so each option's effect is its own.
+//!
+//! Steps 1-3 up to the PSF are the shading both chains share
+//! ([`super::shading`], with this chain's tone curve, lens, shadow look and
+//! lamp side); from the PSF on, the chain is its own. Its lens model
+//! ([`super::optics::Lens`]) is written apart from the photo stage's lens
+//! correction on purpose: the holdout cases test that measuring code, so
+//! they must not be produced by it.
 
 use super::optics::{apply_psf, Lens, Psf, Tone};
-use super::render::PhotoFrame;
 use super::scene::Scene;
 use super::sensor::{add_sensor_noise, chroma_subsample_420, demosaic_bilinear, mosaic_rggb};
+pub use super::shading::ShadowLook;
+use super::shading::{shade_photo, Shaded, Shading};
 use super::shape::Bottom;
-use super::spec::{CaseSpec, FIELD_MM};
-use super::transform::{apply, Mat3};
+use super::spec::CaseSpec;
+use super::transform::Mat3;
 use crate::error::{Error, Result};
 use crate::rng::Rng;
 use image::RgbImage;
 use serde::{Deserialize, Serialize};
-
-/// The shadow the block throws on the board (with `CaseSpec::shadow`):
-/// factor `1 - depth exp(-dy / fade_mm) exp(-(dx / taper_mm)^2)` on the
-/// board's radiance, dy below the bottom, dx beyond the block's ends. The
-/// standard renderer's shadow is depth 0.75, fade 1.5 mm, taper 0.8 mm.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ShadowLook {
-    /// Darkening right at the bottom edge, 0..1.
-    pub depth: f64,
-    /// Decay length below the bottom, mm.
-    pub fade_mm: f64,
-    /// Decay length beyond the block's ends, mm.
-    pub taper_mm: f64,
-}
-
-impl ShadowLook {
-    /// The standard renderer's shadow.
-    pub const STANDARD: ShadowLook = ShadowLook {
-        depth: 0.75,
-        fade_mm: 1.5,
-        taper_mm: 0.8,
-    };
-}
 
 /// Options of the holdout imaging chain; every default is "off" (see the
 /// module documentation).
@@ -213,25 +198,6 @@ impl Imaging {
     }
 }
 
-/// Shadow factor on the board (see [`ShadowLook`]); with
-/// `ShadowLook::STANDARD` the same numbers as the standard renderer.
-#[inline]
-fn shadow_factor(s: &ShadowLook, bottom: &(Bottom, f64), len: f64, x: f64, y: f64) -> f32 {
-    // beyond 3.75 taper lengths the factor is 1 - 8e-7 depth: cut there
-    // (3 mm for the standard taper, as in the standard renderer)
-    let reach = (3.75 * s.taper_mm).max(3.0);
-    if !(-reach..=len + reach).contains(&x) || y > 0.0 {
-        return 1.0;
-    }
-    let (b, shift) = bottom;
-    let xc = x.clamp(0.6, len - 0.6);
-    let yb = b.y(xc - shift);
-    let dy = (yb - y).max(0.0);
-    let out = (x - xc).abs();
-    let taper = (-(out / s.taper_mm).powi(2)).exp();
-    1.0 - (s.depth * (-dy / s.fade_mm).exp() * taper) as f32
-}
-
 /// Render one photo through the holdout chain. `polys_px` are the outlines
 /// in the (distorted) photo, `block_to_px` the linear (pinhole) camera;
 /// `photo` (0 before, 1 after) selects the noise stream.
@@ -246,97 +212,15 @@ pub fn render_photo(
     lens: Option<&Lens>,
     photo: u64,
 ) -> Result<RgbImage> {
-    let PhotoFrame {
-        w,
-        h,
-        cov,
-        inv,
-        fw,
-        cc,
-        r2max,
-        field_x0,
-    } = PhotoFrame::new(spec, polys_px, block_to_px)?;
-    let (vig, grad) = (spec.vignetting as f32, spec.gradient);
-    let len = spec.block_length_mm;
-    let look = im.shadow_look.unwrap_or(ShadowLook::STANDARD);
     let tone = im.tone;
-    let linear = tone == Tone::Linear;
-    let dec = |c: [f32; 3]| -> [f32; 3] {
-        if linear {
-            c
-        } else {
-            [
-                tone.decode(c[0] as f64) as f32,
-                tone.decode(c[1] as f64) as f32,
-                tone.decode(c[2] as f64) as f32,
-            ]
-        }
+    let shading = Shading {
+        tone,
+        lens,
+        shadow_look: im.shadow_look.unwrap_or(ShadowLook::STANDARD),
+        light_from_left: im.light_from_left,
     };
-    let enc = |c: [f32; 3]| -> [f32; 3] {
-        if linear {
-            c
-        } else {
-            [
-                tone.encode(c[0] as f64) as f32,
-                tone.encode(c[1] as f64) as f32,
-                tone.encode(c[2] as f64) as f32,
-            ]
-        }
-    };
-    let shade_row = |r: usize, row: &mut [f32]| {
-        let p0 = apply(&inv, [0.0, r as f64]);
-        let (dx, dy) = (inv[0][0], inv[1][0]);
-        let dr2 = (r as f64 - cc[1]).powi(2);
-        for c in 0..w {
-            // without a lens, the same arithmetic as the standard renderer
-            let [x, y] = match lens {
-                Some(l) => apply(&inv, l.undistort([c as f64, r as f64])),
-                None => [p0[0] + dx * c as f64, p0[1] + dy * c as f64],
-            };
-            let shadow = if spec.shadow {
-                shadow_factor(&look, &bottom, len, x, y)
-            } else {
-                1.0
-            };
-            // the shadow multiplies the board's linear radiance
-            let bg = scene.background_with(x, y, fw, |col: [f32; 3]| {
-                if shadow >= 1.0 {
-                    col
-                } else if linear {
-                    [col[0] * shadow, col[1] * shadow, col[2] * shadow]
-                } else {
-                    let l = dec(col);
-                    enc([l[0] * shadow, l[1] * shadow, l[2] * shadow])
-                }
-            });
-            let mut col = dec(bg);
-            let k = cov[r * w + c];
-            if k > 0.0 {
-                let rb = dec(scene.rubber(x, y, fw));
-                for ch in 0..3 {
-                    col[ch] += (rb[ch] - col[ch]) * k;
-                }
-            }
-            let mut light = 1.0f32;
-            if vig > 0.0 {
-                let rho2 = (((c as f64 - cc[0]).powi(2) + dr2) / r2max) as f32;
-                light *= 1.0 - vig * rho2;
-            }
-            if grad > 0.0 {
-                let mut u = ((x - field_x0) / FIELD_MM[0]).clamp(0.0, 1.0);
-                if im.light_from_left {
-                    u = 1.0 - u;
-                }
-                light *= (1.0 - grad * (1.0 - u)) as f32;
-            }
-            let o = &mut row[3 * c..3 * c + 3];
-            o[0] = col[0] * light;
-            o[1] = col[1] * light;
-            o[2] = col[2] * light;
-        }
-    };
-    let mut buf = super::render::shade_rows(w, h, &shade_row);
-    drop(cov);
+    let Shaded { w, h, rgb: mut buf } =
+        shade_photo(spec, scene, polys_px, bottom, block_to_px, &shading)?;
     if let Some(psf) = &im.psf {
         apply_psf(&mut buf, w, h, psf);
     }
@@ -358,7 +242,7 @@ pub fn render_photo(
     }
     let mut img = RgbImage::new(w as u32, h as u32);
     for (o, px) in img.as_mut().chunks_mut(3).zip(buf.chunks(3)) {
-        let e = enc([px[0], px[1], px[2]]);
+        let e = tone.encode_rgb([px[0], px[1], px[2]]);
         for k in 0..3 {
             // as the standard renderer: clamp, round half up
             o[k] = ((e[k].clamp(0.0, 1.0) * 255.0).clamp(0.0, 255.0) + 0.5) as u8;

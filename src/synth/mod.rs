@@ -13,7 +13,9 @@
 //! - [`scene`]: board, ruler, print, marks, mount and glue in scene mm.
 //! - [`raster`]: exact area coverage (anti-aliasing) of the outline.
 //! - [`nuisance`]: defocus, sensor noise, JPEG.
-//! - [`render`]: both photos and the [`Truth`].
+//! - [`shading`]: the light each pixel receives from the scene, shared by
+//!   both imaging chains.
+//! - [`render`]: both photos and the [`Truth`]; the standard imaging chain.
 //! - [`imaging`], [`optics`], [`sensor`]: a second, physically different
 //!   imaging chain (linear light, PSF, lens distortion, tone curve, Bayer
 //!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
@@ -32,6 +34,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod sensor;
+pub mod shading;
 pub mod shape;
 pub mod spec;
 pub mod transform;

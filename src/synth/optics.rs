@@ -336,6 +336,26 @@ impl Tone {
         }
     }
 
+    /// [`Tone::encode`] of each channel; the linear curve leaves the colour
+    /// as it is (no clamping), so the standard chain's values pass exactly.
+    #[inline]
+    pub fn encode_rgb(&self, c: [f32; 3]) -> [f32; 3] {
+        match self {
+            Tone::Linear => c,
+            _ => c.map(|v| self.encode(v as f64) as f32),
+        }
+    }
+
+    /// [`Tone::decode`] of each channel; the linear curve leaves the colour
+    /// as it is (no clamping).
+    #[inline]
+    pub fn decode_rgb(&self, c: [f32; 3]) -> [f32; 3] {
+        match self {
+            Tone::Linear => c,
+            _ => c.map(|v| self.decode(v as f64) as f32),
+        }
+    }
+
     /// Output value -> linear signal (the exact inverse of `encode` on
     /// [0, 1]).
     #[inline]

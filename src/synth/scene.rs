@@ -601,30 +601,11 @@ impl Scene {
     }
 
     /// Colour of everything behind and around the block at scene point
-    /// (x, y) mm; `fw` is the pixel size in mm; `shadow` multiplies the
-    /// board (not the mount) by the given factor in [0, 1].
+    /// (x, y) mm; `fw` is the pixel size in mm; `shade` is applied to the
+    /// board (and what is painted on it) before the mount and glue are
+    /// composited: the block's shadow falls on the board only.
     #[inline]
-    pub fn background(&self, x: f64, y: f64, fw: f64, shadow: f32) -> [f32; 3] {
-        let t = 1.0 + fbm(&self.board_oct, x, y, fw);
-        let tint = fbm(&self.board_tint, x, y, fw);
-        let b = self.board_rgb;
-        let mut col = [b[0] * t * (1.0 + tint), b[1] * t, b[2] * t * (1.0 - tint)];
-        self.board.composite(self, &mut col, x, y, fw);
-        if shadow < 1.0 {
-            for c in &mut col {
-                *c *= shadow;
-            }
-        }
-        self.top.composite(self, &mut col, x, y, fw);
-        col
-    }
-
-    /// As [`Scene::background`], with `shade` applied to the board (and
-    /// what is painted on it) before the mount and glue are composited: the
-    /// holdout imaging multiplies the board's linear radiance by its shadow
-    /// there.
-    #[inline]
-    pub fn background_with(
+    pub fn background(
         &self,
         x: f64,
         y: f64,
