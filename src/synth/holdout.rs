@@ -87,24 +87,24 @@ fn lab_camera() -> Imaging {
     }
 }
 
+/// A holdout case at `px` px/mm with the camera change `shift`, `rot`,
+/// `scale` and the standard chain's defocus and noise off.
+fn holdout_case(name: &str, seed: u64, px: f64, shift: [f64; 2], rot: f64, scale: f64) -> CaseSpec {
+    let mut c = CaseSpec::new(name, seed).with_camera_change(shift, rot, scale);
+    c.px_per_mm = px;
+    c.noise_sigma = 0.0;
+    c.defocus_px = 0.0;
+    c
+}
+
 /// The holdout cases (names `hx-...`), each with its own camera change
 /// between the photos (shift of tens of px, rotation up to 1.5 deg, scale
 /// 0.98..1.02, as the standard cases).
 pub fn holdout_cases() -> Vec<CaseSpec> {
-    let case = |name: &str, seed: u64, px: f64, shift: [f64; 2], rot: f64, scale: f64| {
-        let mut c = CaseSpec::new(name, seed);
-        c.px_per_mm = px;
-        c.noise_sigma = 0.0;
-        c.defocus_px = 0.0;
-        c.after_shift_px = shift;
-        c.after_rotation_deg = rot;
-        c.after_scale = scale;
-        c
-    };
     let mut v = Vec::new();
 
     // neutral grey board, lamp on the left, sRGB Bayer camera at 33 px/mm
-    let mut c = case("hx-grey-33", 201, 33.0, [27.3, -19.6], -0.9, 1.012);
+    let mut c = holdout_case("hx-grey-33", 201, 33.0, [27.3, -19.6], -0.9, 1.012);
     c.gradient = 0.35;
     c.vignetting = 0.25;
     c.imaging = Some(Imaging {
@@ -117,7 +117,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
 
     // blue-green board, darker mount, defocus disc, S-curve, warm cast,
     // 4:3 sensor at 48 px/mm
-    let mut c = case("hx-bluegreen-48", 202, 48.0, [-33.8, 22.1], 1.25, 0.987);
+    let mut c = holdout_case("hx-bluegreen-48", 202, 48.0, [-33.8, 22.1], 1.25, 0.987);
     c.image_size_px = Some([2400, 1800]);
     c.wear_depth_mm = 0.08;
     c.imaging = Some(Imaging {
@@ -134,7 +134,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
 
     // camera rolled by 2.5 deg, block off centre, barrel distortion,
     // 4:2:0 JPEG
-    let mut c = case("hx-roll-40", 203, 40.0, [19.4, 31.2], -0.6, 1.018);
+    let mut c = holdout_case("hx-roll-40", 203, 40.0, [19.4, 31.2], -0.6, 1.018);
     c.jpeg_quality = Some(88);
     c.imaging = Some(Imaging {
         psf: Some(Psf::Gaussian { sigma_px: 1.1 }),
@@ -147,7 +147,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
     v.push(c);
 
     // a light, soft shadow (55 % darker at the edge, fading over 3 mm)
-    let mut c = case("hx-shadow-soft-33", 204, 33.0, [-24.6, -27.9], 1.45, 1.006);
+    let mut c = holdout_case("hx-shadow-soft-33", 204, 33.0, [-24.6, -27.9], 1.45, 1.006);
     c.shadow = true;
     c.gradient = 0.25;
     c.imaging = Some(Imaging {
@@ -163,7 +163,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
 
     // a dark, sharp shadow (88 % darker, fading over 0.5 mm), S-curve,
     // disc PSF, board hue shifted
-    let mut c = case("hx-shadow-hard-48", 205, 48.0, [41.7, 16.3], -1.2, 0.992);
+    let mut c = holdout_case("hx-shadow-hard-48", 205, 48.0, [41.7, 16.3], -1.2, 0.992);
     c.shadow = true;
     c.board_hue_deg = -15.0;
     c.imaging = Some(Imaging {
@@ -180,7 +180,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
 
     // a thick glue line squeezed out at the corners, a bright mount, stuck
     // particles, a cool cast, a noisier sensor and a slight roll
-    let mut c = case("hx-glue-mount-40", 206, 40.0, [-15.2, 38.5], 0.5, 1.02);
+    let mut c = holdout_case("hx-glue-mount-40", 206, 40.0, [-15.2, 38.5], 0.5, 1.02);
     c.particles = 5;
     c.wear_depth_mm = 0.12;
     c.imaging = Some(Imaging {
@@ -198,7 +198,7 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
 
     // strong 4:2:0 JPEG (quality 75), stronger barrel distortion, a noisy
     // small-pixel sensor, grey board, vignetting
-    let mut c = case("hx-jpeg420-33", 207, 33.0, [36.9, -12.4], -1.4, 0.983);
+    let mut c = holdout_case("hx-jpeg420-33", 207, 33.0, [36.9, -12.4], -1.4, 0.983);
     c.jpeg_quality = Some(75);
     c.vignetting = 0.35;
     c.imaging = Some(Imaging {
@@ -212,9 +212,13 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
         ..lab_camera()
     });
     v.push(c);
+    v.push(combined_case());
+    v
+}
 
-    // everything together on a 4:3 sensor at 48 px/mm
-    let mut c = case("hx-combined-48", 208, 48.0, [-44.3, -25.7], -1.35, 1.015);
+/// Everything together on a 4:3 sensor at 48 px/mm.
+fn combined_case() -> CaseSpec {
+    let mut c = holdout_case("hx-combined-48", 208, 48.0, [-44.3, -25.7], -1.35, 1.015);
     c.image_size_px = Some([2400, 1800]);
     c.wear_depth_mm = 0.14;
     c.gradient = 0.35;
@@ -243,6 +247,5 @@ pub fn holdout_cases() -> Vec<CaseSpec> {
         mount_grey: Some(0.6),
         ..lab_camera()
     });
-    v.push(c);
-    v
+    c
 }

@@ -239,6 +239,328 @@ pub struct Scene {
 
 const INK: [f32; 3] = [0.07, 0.06, 0.05];
 
+/// A feature of one flat colour `c` and opacity `a`.
+fn flat(c: [f32; 3], a: f32, sdf: Sdf) -> Feature {
+    Feature {
+        sdf,
+        paint: Paint::Flat(c),
+        alpha: a,
+    }
+}
+
+/// A horizontal line from `x0` to `x1` at height `y`, half-width `hw`.
+fn hline(c: [f32; 3], a: f32, x0: f64, x1: f64, y: f64, hw: f64) -> Feature {
+    flat(
+        c,
+        a,
+        Sdf::Capsule {
+            a: [x0, y],
+            b: [x1, y],
+            hw,
+        },
+    )
+}
+
+/// The box around the block that board features keep clear of
+/// (1 mm around the block of length `l` and height `hgt`).
+struct KeepOut([f64; 4]);
+
+impl KeepOut {
+    fn new(l: f64, hgt: f64) -> KeepOut {
+        KeepOut([-1.0, -hgt - 1.0, l + 1.0, 1.0])
+    }
+
+    fn clear(&self, f: &Feature) -> bool {
+        let (b, k) = (f.sdf.bbox(), self.0);
+        b[2] < k[0] || b[0] > k[2] || b[3] < k[1] || b[1] > k[3]
+    }
+}
+
+/// Marks scattered over the board: crosses, dots, rings, scratches and
+/// L-shaped corners.
+fn board_marks(rng: &mut Rng, keep: &KeepOut, board: &mut Vec<Feature>) {
+    let area = (GRID_MAX[0] - GRID_MIN[0] - 40.0) * (GRID_MAX[1] - GRID_MIN[1] - 40.0);
+    let n_marks = (area / 7.0) as usize;
+    for _ in 0..n_marks {
+        let c = [
+            rng.range(GRID_MIN[0] + 20.0, GRID_MAX[0] - 20.0),
+            rng.range(GRID_MIN[1] + 20.0, GRID_MAX[1] - 20.0),
+        ];
+        let dark = rng.uniform() < 0.8;
+        let shade = if dark {
+            let v = rng.range(0.05, 0.25) as f32;
+            [v * 1.1, v, v * 0.7]
+        } else {
+            let v = rng.range(0.7, 0.9) as f32;
+            [v, v * 0.93, v * 0.7]
+        };
+        let alpha = rng.range(0.45, 0.95) as f32;
+        let kind = rng.below(5);
+        let size = rng.range(0.25, 0.9);
+        let hw = rng.range(0.035, 0.09);
+        let ang = rng.range(0.0, std::f64::consts::PI);
+        let (sn, cs) = ang.sin_cos();
+        let mut fs = Vec::new();
+        match kind {
+            0 => {
+                fs.push(Sdf::Capsule {
+                    a: [c[0] - size * cs, c[1] - size * sn],
+                    b: [c[0] + size * cs, c[1] + size * sn],
+                    hw,
+                });
+                fs.push(Sdf::Capsule {
+                    a: [c[0] + size * sn, c[1] - size * cs],
+                    b: [c[0] - size * sn, c[1] + size * cs],
+                    hw,
+                });
+            }
+            1 => fs.push(Sdf::Disc { c, r: size * 0.3 }),
+            2 => fs.push(Sdf::Ring {
+                c,
+                r: size * 0.5,
+                hw: hw * 0.8,
+            }),
+            3 => {
+                let l2 = size * rng.range(1.0, 2.5);
+                fs.push(Sdf::Capsule {
+                    a: [c[0] - l2 * cs, c[1] - l2 * sn],
+                    b: [c[0] + l2 * cs, c[1] + l2 * sn],
+                    hw: hw * 0.6,
+                });
+            }
+            _ => {
+                // an L-shaped corner mark
+                let e = [c[0] + size * cs, c[1] + size * sn];
+                fs.push(Sdf::Capsule { a: c, b: e, hw });
+                fs.push(Sdf::Capsule {
+                    a: c,
+                    b: [c[0] - size * 0.7 * sn, c[1] + size * 0.7 * cs],
+                    hw,
+                });
+            }
+        }
+        for sdf in fs {
+            let f = flat(shade, alpha, sdf);
+            if keep.clear(&f) {
+                board.push(f);
+            }
+        }
+    }
+}
+
+/// Lines of print-like strokes ("text") in blocks around the block of
+/// length `l`.
+fn print_lines(rng: &mut Rng, l: f64, keep: &KeepOut, board: &mut Vec<Feature>) {
+    let text_blocks = [
+        [-14.0, -14.0, -2.5, -1.0],
+        [l + 2.5, -14.0, l + 14.0, -1.0],
+        [-14.0, 8.5, l + 14.0, 16.0],
+        [-2.0, -15.2, l + 2.0, -13.4],
+        [-14.0, -27.0, l + 14.0, -23.0],
+    ];
+    for tb in text_blocks {
+        let line_h = rng.range(1.1, 1.6);
+        let glyph_w = line_h * 0.55;
+        let mut y = tb[3] - line_h;
+        while y > tb[1] {
+            let mut x = tb[0] + rng.range(0.0, 1.5);
+            while x < tb[2] - glyph_w {
+                let letters = 2 + rng.below(6);
+                for _ in 0..letters {
+                    if x > tb[2] - glyph_w {
+                        break;
+                    }
+                    let gh = line_h * 0.6;
+                    let hw = 0.05;
+                    let strokes = 1 + rng.below(3);
+                    for _ in 0..strokes {
+                        let p = |r: &mut Rng| {
+                            [
+                                x + glyph_w * 0.8 * r.below(3) as f64 / 2.0,
+                                y + gh * r.below(3) as f64 / 2.0,
+                            ]
+                        };
+                        let a = p(rng);
+                        let mut b = p(rng);
+                        if a == b {
+                            b[1] += gh * 0.5;
+                        }
+                        let f = flat([0.2, 0.14, 0.07], 0.85, Sdf::Capsule { a, b, hw });
+                        if keep.clear(&f) {
+                            board.push(f);
+                        }
+                    }
+                    x += glyph_w;
+                }
+                x += glyph_w * rng.range(0.8, 1.6);
+            }
+            y -= line_h * 1.35;
+        }
+    }
+}
+
+/// The ruler under the block of length `l`: cream strip, mm ticks, digits
+/// every 10 mm, at a random sub-mm offset and a random zero.
+fn ruler(rng: &mut Rng, l: f64, board: &mut Vec<Feature>) {
+    let (ry0, ry1) = (-21.8, -16.4);
+    let (rx0, rx1) = (-16.0, l + 16.0);
+    board.push(flat(
+        [0.80, 0.75, 0.58],
+        1.0,
+        Sdf::Rect {
+            c: [0.5 * (rx0 + rx1), 0.5 * (ry0 + ry1)],
+            h: [0.5 * (rx1 - rx0), 0.5 * (ry1 - ry0)],
+            round: 0.15,
+        },
+    ));
+    board.push(hline(
+        [0.35, 0.31, 0.22],
+        0.8,
+        rx0 + 0.2,
+        rx1 - 0.2,
+        ry1 - 0.05,
+        0.04,
+    ));
+    let offset = rng.range(0.0, 1.0);
+    let zero = rng.below(10) as i64;
+    let mut k = (rx0 + 0.5).ceil() as i64;
+    let zero = k - zero;
+    while (k as f64) + offset < rx1 - 0.5 {
+        let x = k as f64 + offset;
+        let n = k - zero;
+        let len = if n.rem_euclid(10) == 0 {
+            2.0
+        } else if n.rem_euclid(5) == 0 {
+            1.4
+        } else {
+            0.9
+        };
+        board.push(flat(
+            INK,
+            0.95,
+            Sdf::Capsule {
+                a: [x, ry1 - 0.15],
+                b: [x, ry1 - 0.15 - len],
+                hw: 0.045,
+            },
+        ));
+        if n.rem_euclid(10) == 0 {
+            let label = (n / 10).to_string();
+            let dw = 0.75;
+            let x0 = x - 0.5 * dw * label.len() as f64 + 0.1;
+            for (i, ch) in label.chars().enumerate() {
+                seven_segment(
+                    board,
+                    ch.to_digit(10).unwrap() as usize,
+                    [x0 + i as f64 * dw, ry1 - 2.6],
+                    0.55,
+                    1.2,
+                );
+            }
+        }
+        k += 1;
+    }
+}
+
+/// The mount over the block of length `l`: aluminium plate wider than the
+/// block, a narrower stem, a chamfer, a highlight, a groove, two screws and
+/// scratches.
+fn mount(rng: &mut Rng, l: f64) -> Vec<Feature> {
+    let mut top: Vec<Feature> = Vec::new();
+    let alu = |shade: f32, sdf: Sdf| Feature {
+        sdf,
+        paint: Paint::Aluminium(shade),
+        alpha: 1.0,
+    };
+    let (m0, m1, mt) = (-6.0, l + 6.0, 7.2);
+    top.push(alu(
+        0.92,
+        Sdf::Rect {
+            c: [0.5 * l, 40.0],
+            h: [9.0, 40.0 - mt + 0.5],
+            round: 0.3,
+        },
+    ));
+    top.push(alu(
+        1.0,
+        Sdf::Rect {
+            c: [0.5 * (m0 + m1), 0.5 * (0.04 + mt)],
+            h: [0.5 * (m1 - m0), 0.5 * (mt - 0.04)],
+            round: 0.45,
+        },
+    ));
+    top.push(flat(
+        [0.38, 0.39, 0.41],
+        0.75,
+        Sdf::Rect {
+            c: [0.5 * (m0 + m1), 0.26],
+            h: [0.5 * (m1 - m0) - 0.3, 0.2],
+            round: 0.05,
+        },
+    ));
+    top.push(hline(
+        [0.88, 0.89, 0.9],
+        0.6,
+        m0 + 0.5,
+        m1 - 0.5,
+        0.62,
+        0.05,
+    ));
+    top.push(hline([0.3, 0.3, 0.32], 0.8, m0 + 0.4, m1 - 0.4, 5.3, 0.08));
+    for sx in [m0 + 3.0, m1 - 3.0] {
+        let c = [sx, 3.0];
+        top.push(flat([0.33, 0.33, 0.35], 1.0, Sdf::Disc { c, r: 1.1 }));
+        top.push(flat([0.52, 0.52, 0.54], 1.0, Sdf::Disc { c, r: 0.85 }));
+        let a = rng.range(0.0, std::f64::consts::PI);
+        let (sn, cs) = a.sin_cos();
+        top.push(flat(
+            [0.12, 0.12, 0.13],
+            1.0,
+            Sdf::Capsule {
+                a: [c[0] - 0.7 * cs, c[1] - 0.7 * sn],
+                b: [c[0] + 0.7 * cs, c[1] + 0.7 * sn],
+                hw: 0.12,
+            },
+        ));
+    }
+    for _ in 0..14 {
+        let a = [rng.range(m0 + 0.5, m1 - 0.5), rng.range(1.0, mt - 0.5)];
+        let ang = rng.range(-0.3, 0.3);
+        let len = rng.range(0.5, 3.0);
+        top.push(flat(
+            [0.3, 0.31, 0.33],
+            rng.range(0.3, 0.6) as f32,
+            Sdf::Capsule {
+                a,
+                b: [a[0] + len * ang.cos(), a[1] + len * ang.sin()],
+                hw: 0.03,
+            },
+        ));
+    }
+    top
+}
+
+/// The glue line from 0.06 mm below the top surface up into the mount,
+/// squeezed out beyond the top corners.
+fn glue(spec: &CaseSpec, shapes: &BlockShapes) -> Feature {
+    let [tl, tr] = shapes.before.top_corners;
+    let im = spec.imaging.as_ref();
+    let (glue_y, glue_hh) = match im.and_then(|i| i.glue_thickness_mm) {
+        Some(t) => (-0.06 + 0.5 * t, 0.5 * t),
+        None => (0.05, 0.11),
+    };
+    let overhang = im.and_then(|i| i.glue_overhang_mm).unwrap_or(0.3);
+    Feature {
+        sdf: Sdf::Rect {
+            c: [0.5 * (tl[0] + tr[0]), glue_y],
+            h: [0.5 * (tr[0] - tl[0]) + overhang, glue_hh],
+            round: 0.06,
+        },
+        paint: Paint::Glue,
+        alpha: 1.0,
+    }
+}
+
 impl Scene {
     /// Build the scene of `spec` around `shapes`.
     pub fn new(spec: &CaseSpec, shapes: &BlockShapes) -> Scene {
@@ -247,293 +569,14 @@ impl Scene {
         let hgt = spec.block_height_mm;
         let mut rng = Rng::derive(seed, 3);
         let s = |k: u64| seed.wrapping_mul(0x9E37_79B9).wrapping_add(k);
-        // keep-out box around the block for board features
-        let keep = [-1.0, -hgt - 1.0, l + 1.0, 1.0];
-        let clear = |f: &Feature| {
-            let b = f.sdf.bbox();
-            b[2] < keep[0] || b[0] > keep[2] || b[3] < keep[1] || b[1] > keep[3]
-        };
+        let keep = KeepOut::new(l, hgt);
         let mut board: Vec<Feature> = Vec::new();
-        let flat = |c: [f32; 3], a: f32, sdf: Sdf| Feature {
-            sdf,
-            paint: Paint::Flat(c),
-            alpha: a,
-        };
-        // marks scattered over the board
-        let area = (GRID_MAX[0] - GRID_MIN[0] - 40.0) * (GRID_MAX[1] - GRID_MIN[1] - 40.0);
-        let n_marks = (area / 7.0) as usize;
-        for _ in 0..n_marks {
-            let c = [
-                rng.range(GRID_MIN[0] + 20.0, GRID_MAX[0] - 20.0),
-                rng.range(GRID_MIN[1] + 20.0, GRID_MAX[1] - 20.0),
-            ];
-            let dark = rng.uniform() < 0.8;
-            let shade = if dark {
-                let v = rng.range(0.05, 0.25) as f32;
-                [v * 1.1, v, v * 0.7]
-            } else {
-                let v = rng.range(0.7, 0.9) as f32;
-                [v, v * 0.93, v * 0.7]
-            };
-            let alpha = rng.range(0.45, 0.95) as f32;
-            let kind = rng.below(5);
-            let size = rng.range(0.25, 0.9);
-            let hw = rng.range(0.035, 0.09);
-            let ang = rng.range(0.0, std::f64::consts::PI);
-            let (sn, cs) = ang.sin_cos();
-            let mut fs = Vec::new();
-            match kind {
-                0 => {
-                    fs.push(Sdf::Capsule {
-                        a: [c[0] - size * cs, c[1] - size * sn],
-                        b: [c[0] + size * cs, c[1] + size * sn],
-                        hw,
-                    });
-                    fs.push(Sdf::Capsule {
-                        a: [c[0] + size * sn, c[1] - size * cs],
-                        b: [c[0] - size * sn, c[1] + size * cs],
-                        hw,
-                    });
-                }
-                1 => fs.push(Sdf::Disc { c, r: size * 0.3 }),
-                2 => fs.push(Sdf::Ring {
-                    c,
-                    r: size * 0.5,
-                    hw: hw * 0.8,
-                }),
-                3 => {
-                    let l2 = size * rng.range(1.0, 2.5);
-                    fs.push(Sdf::Capsule {
-                        a: [c[0] - l2 * cs, c[1] - l2 * sn],
-                        b: [c[0] + l2 * cs, c[1] + l2 * sn],
-                        hw: hw * 0.6,
-                    });
-                }
-                _ => {
-                    // an L-shaped corner mark
-                    let e = [c[0] + size * cs, c[1] + size * sn];
-                    fs.push(Sdf::Capsule { a: c, b: e, hw });
-                    fs.push(Sdf::Capsule {
-                        a: c,
-                        b: [c[0] - size * 0.7 * sn, c[1] + size * 0.7 * cs],
-                        hw,
-                    });
-                }
-            }
-            for sdf in fs {
-                let f = flat(shade, alpha, sdf);
-                if clear(&f) {
-                    board.push(f);
-                }
-            }
-        }
-        // lines of print-like strokes ("text") in blocks around the block
-        let text_blocks = [
-            [-14.0, -14.0, -2.5, -1.0],
-            [l + 2.5, -14.0, l + 14.0, -1.0],
-            [-14.0, 8.5, l + 14.0, 16.0],
-            [-2.0, -15.2, l + 2.0, -13.4],
-            [-14.0, -27.0, l + 14.0, -23.0],
-        ];
-        for tb in text_blocks {
-            let line_h = rng.range(1.1, 1.6);
-            let glyph_w = line_h * 0.55;
-            let mut y = tb[3] - line_h;
-            while y > tb[1] {
-                let mut x = tb[0] + rng.range(0.0, 1.5);
-                while x < tb[2] - glyph_w {
-                    let letters = 2 + rng.below(6);
-                    for _ in 0..letters {
-                        if x > tb[2] - glyph_w {
-                            break;
-                        }
-                        let gh = line_h * 0.6;
-                        let hw = 0.05;
-                        let strokes = 1 + rng.below(3);
-                        for _ in 0..strokes {
-                            let p = |r: &mut Rng| {
-                                [
-                                    x + glyph_w * 0.8 * r.below(3) as f64 / 2.0,
-                                    y + gh * r.below(3) as f64 / 2.0,
-                                ]
-                            };
-                            let a = p(&mut rng);
-                            let mut b = p(&mut rng);
-                            if a == b {
-                                b[1] += gh * 0.5;
-                            }
-                            let f = flat([0.2, 0.14, 0.07], 0.85, Sdf::Capsule { a, b, hw });
-                            if clear(&f) {
-                                board.push(f);
-                            }
-                        }
-                        x += glyph_w;
-                    }
-                    x += glyph_w * rng.range(0.8, 1.6);
-                }
-                y -= line_h * 1.35;
-            }
-        }
-        // the ruler: cream strip, mm ticks, digits every 10 mm
-        let (ry0, ry1) = (-21.8, -16.4);
-        let (rx0, rx1) = (-16.0, l + 16.0);
-        board.push(flat(
-            [0.80, 0.75, 0.58],
-            1.0,
-            Sdf::Rect {
-                c: [0.5 * (rx0 + rx1), 0.5 * (ry0 + ry1)],
-                h: [0.5 * (rx1 - rx0), 0.5 * (ry1 - ry0)],
-                round: 0.15,
-            },
-        ));
-        board.push(flat(
-            [0.35, 0.31, 0.22],
-            0.8,
-            Sdf::Capsule {
-                a: [rx0 + 0.2, ry1 - 0.05],
-                b: [rx1 - 0.2, ry1 - 0.05],
-                hw: 0.04,
-            },
-        ));
-        let offset = rng.range(0.0, 1.0);
-        let zero = rng.below(10) as i64;
-        let mut k = (rx0 + 0.5).ceil() as i64;
-        let zero = k - zero;
-        while (k as f64) + offset < rx1 - 0.5 {
-            let x = k as f64 + offset;
-            let n = k - zero;
-            let len = if n.rem_euclid(10) == 0 {
-                2.0
-            } else if n.rem_euclid(5) == 0 {
-                1.4
-            } else {
-                0.9
-            };
-            board.push(flat(
-                INK,
-                0.95,
-                Sdf::Capsule {
-                    a: [x, ry1 - 0.15],
-                    b: [x, ry1 - 0.15 - len],
-                    hw: 0.045,
-                },
-            ));
-            if n.rem_euclid(10) == 0 {
-                let label = (n / 10).to_string();
-                let dw = 0.75;
-                let x0 = x - 0.5 * dw * label.len() as f64 + 0.1;
-                for (i, ch) in label.chars().enumerate() {
-                    seven_segment(
-                        &mut board,
-                        ch.to_digit(10).unwrap() as usize,
-                        [x0 + i as f64 * dw, ry1 - 2.6],
-                        0.55,
-                        1.2,
-                    );
-                }
-            }
-            k += 1;
-        }
-        // the mount: aluminium plate wider than the block, a narrower stem,
-        // a chamfer, a highlight, a groove, two screws, scratches; glue
-        let mut top: Vec<Feature> = Vec::new();
-        let alu = |shade: f32, sdf: Sdf| Feature {
-            sdf,
-            paint: Paint::Aluminium(shade),
-            alpha: 1.0,
-        };
-        let (m0, m1, mt) = (-6.0, l + 6.0, 7.2);
-        top.push(alu(
-            0.92,
-            Sdf::Rect {
-                c: [0.5 * l, 40.0],
-                h: [9.0, 40.0 - mt + 0.5],
-                round: 0.3,
-            },
-        ));
-        top.push(alu(
-            1.0,
-            Sdf::Rect {
-                c: [0.5 * (m0 + m1), 0.5 * (0.04 + mt)],
-                h: [0.5 * (m1 - m0), 0.5 * (mt - 0.04)],
-                round: 0.45,
-            },
-        ));
-        top.push(flat(
-            [0.38, 0.39, 0.41],
-            0.75,
-            Sdf::Rect {
-                c: [0.5 * (m0 + m1), 0.26],
-                h: [0.5 * (m1 - m0) - 0.3, 0.2],
-                round: 0.05,
-            },
-        ));
-        top.push(flat(
-            [0.88, 0.89, 0.9],
-            0.6,
-            Sdf::Capsule {
-                a: [m0 + 0.5, 0.62],
-                b: [m1 - 0.5, 0.62],
-                hw: 0.05,
-            },
-        ));
-        top.push(flat(
-            [0.3, 0.3, 0.32],
-            0.8,
-            Sdf::Capsule {
-                a: [m0 + 0.4, 5.3],
-                b: [m1 - 0.4, 5.3],
-                hw: 0.08,
-            },
-        ));
-        for sx in [m0 + 3.0, m1 - 3.0] {
-            let c = [sx, 3.0];
-            top.push(flat([0.33, 0.33, 0.35], 1.0, Sdf::Disc { c, r: 1.1 }));
-            top.push(flat([0.52, 0.52, 0.54], 1.0, Sdf::Disc { c, r: 0.85 }));
-            let a = rng.range(0.0, std::f64::consts::PI);
-            let (sn, cs) = a.sin_cos();
-            top.push(flat(
-                [0.12, 0.12, 0.13],
-                1.0,
-                Sdf::Capsule {
-                    a: [c[0] - 0.7 * cs, c[1] - 0.7 * sn],
-                    b: [c[0] + 0.7 * cs, c[1] + 0.7 * sn],
-                    hw: 0.12,
-                },
-            ));
-        }
-        for _ in 0..14 {
-            let a = [rng.range(m0 + 0.5, m1 - 0.5), rng.range(1.0, mt - 0.5)];
-            let ang = rng.range(-0.3, 0.3);
-            let len = rng.range(0.5, 3.0);
-            top.push(flat(
-                [0.3, 0.31, 0.33],
-                rng.range(0.3, 0.6) as f32,
-                Sdf::Capsule {
-                    a,
-                    b: [a[0] + len * ang.cos(), a[1] + len * ang.sin()],
-                    hw: 0.03,
-                },
-            ));
-        }
-        let [tl, tr] = shapes.before.top_corners;
-        // glue line from 0.06 mm below the top surface up into the mount,
-        // squeezed out beyond the top corners
+        board_marks(&mut rng, &keep, &mut board);
+        print_lines(&mut rng, l, &keep, &mut board);
+        ruler(&mut rng, l, &mut board);
+        let mut top = mount(&mut rng, l);
+        top.push(glue(spec, shapes));
         let im = spec.imaging.as_ref();
-        let (glue_y, glue_hh) = match im.and_then(|i| i.glue_thickness_mm) {
-            Some(t) => (-0.06 + 0.5 * t, 0.5 * t),
-            None => (0.05, 0.11),
-        };
-        let overhang = im.and_then(|i| i.glue_overhang_mm).unwrap_or(0.3);
-        top.push(Feature {
-            sdf: Sdf::Rect {
-                c: [0.5 * (tl[0] + tr[0]), glue_y],
-                h: [0.5 * (tr[0] - tl[0]) + overhang, glue_hh],
-                round: 0.06,
-            },
-            paint: Paint::Glue,
-            alpha: 1.0,
-        });
         let base = im
             .and_then(|i| i.board_rgb)
             .unwrap_or([0.56f32, 0.45, 0.20]);

@@ -97,6 +97,16 @@ impl CaseSpec {
         }
     }
 
+    /// This case with the camera change between the photos: `shift`
+    /// (column, row) px of the image centre, rotation `rotation_deg` about
+    /// it and `scale`.
+    pub fn with_camera_change(mut self, shift: [f64; 2], rotation_deg: f64, scale: f64) -> Self {
+        self.after_shift_px = shift;
+        self.after_rotation_deg = rotation_deg;
+        self.after_scale = scale;
+        self
+    }
+
     /// Image size [width, height] in px.
     pub fn image_size(&self) -> [u32; 2] {
         self.image_size_px.unwrap_or([
@@ -166,11 +176,7 @@ pub fn bench_case(name: &str) -> Option<CaseSpec> {
 /// (shift of tens of px, rotation up to 1.5 deg, scale 0.98..1.02).
 pub fn bench_cases() -> Vec<CaseSpec> {
     let case = |name: &str, seed: u64, shift: [f64; 2], rot: f64, scale: f64| {
-        let mut c = CaseSpec::new(name, seed);
-        c.after_shift_px = shift;
-        c.after_rotation_deg = rot;
-        c.after_scale = scale;
-        c
+        CaseSpec::new(name, seed).with_camera_change(shift, rot, scale)
     };
     let mut v = Vec::new();
     v.push(case("clean-40", 101, [31.5, -18.25], 0.7, 1.008));
