@@ -13,12 +13,16 @@
 //! - [`scene`]: board, ruler, print, marks, mount and glue in scene mm.
 //! - [`raster`]: exact area coverage (anti-aliasing) of the outline.
 //! - [`nuisance`]: defocus, sensor noise, JPEG.
-//! - [`render`]: both photos and the [`Truth`].
+//! - [`shading`]: the light each pixel receives from the scene, shared by
+//!   both imaging chains.
+//! - [`render`]: both photos and the [`Truth`]; the standard imaging chain.
 //! - [`imaging`], [`optics`], [`sensor`]: a second, physically different
 //!   imaging chain (linear light, PSF, lens distortion, tone curve, Bayer
 //!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
 //! - [`campaign`]: friction and wear characteristics, material file and
 //!   validation tests of a sample campaign (`FORMATS.md`).
+//!
+//! The random draws come from the crate's generator, [`crate::rng::Rng`].
 
 pub mod campaign;
 pub mod holdout;
@@ -28,9 +32,9 @@ pub mod nuisance;
 pub mod optics;
 pub mod raster;
 pub mod render;
-pub mod rng;
 pub mod scene;
 pub mod sensor;
+pub mod shading;
 pub mod shape;
 pub mod spec;
 pub mod transform;
