@@ -245,7 +245,6 @@ fn typed_fe_error_is_matched_through_crate_error() {
         dt_s: 1e-7,
         residual: 3.0,
         iterations: 16,
-        detail: String::new(),
     };
     let e = Error::context("simulate", diverged.clone());
     assert!(matches!(
