@@ -1,17 +1,18 @@
 //! Flood fill from a seed within a tolerance (Section 2.5.1, "flood tool").
 
+use super::region::{grow_region, Connectivity};
 use super::GrayF32;
 use image::GrayImage;
 
 /// Flood fill (scikit-image `segmentation.flood`, used in Section 2.5.1):
-/// the pixels connected to `seed = (column, row)` whose value lies within
-/// `tolerance` of the seed value (`|v - v_seed| <= tolerance`, paper: 0.01).
-/// Connectivity: 8 neighbours (scikit-image's default for `flood`, full
-/// connectivity). Returns a mask, 255 for filled pixels, 0 elsewhere; a seed
-/// outside the image gives an empty mask.
+/// the pixels connected to `seed = (x = column, y = row)` whose value lies
+/// within `tolerance` of the seed value (`|v - v_seed| <= tolerance`, paper:
+/// 0.01). Connectivity: 8 neighbours (scikit-image's default for `flood`,
+/// full connectivity). Returns a mask, 255 for filled pixels, 0 elsewhere; a
+/// seed outside the image gives an empty mask.
 ///
-/// Written by hand (imageproc has no tolerance flood) as an explicit-stack
-/// fill: no recursion, one visited byte per pixel.
+/// Written by hand (imageproc has no tolerance flood) on the shared region
+/// growing of `region.rs`.
 pub fn flood_fill(img: &GrayF32, seed: (u32, u32), tolerance: f32) -> GrayImage {
     let (w, h) = img.dimensions();
     let mut mask = GrayImage::new(w, h);
@@ -20,25 +21,19 @@ pub fn flood_fill(img: &GrayF32, seed: (u32, u32), tolerance: f32) -> GrayImage 
     }
     let src = img.as_raw();
     let (wu, hu) = (w as usize, h as usize);
-    let v0 = src[seed.1 as usize * wu + seed.0 as usize];
+    let s = seed.1 as usize * wu + seed.0 as usize;
+    let v0 = src[s];
+    let mut reached = vec![false; wu * hu];
     let m = mask.as_mut();
-    let mut stack = vec![(seed.0 as usize, seed.1 as usize)];
-    m[seed.1 as usize * wu + seed.0 as usize] = 255;
-    while let Some((c, r)) = stack.pop() {
-        let r_lo = r.saturating_sub(1);
-        let r_hi = (r + 1).min(hu - 1);
-        let c_lo = c.saturating_sub(1);
-        let c_hi = (c + 1).min(wu - 1);
-        for rr in r_lo..=r_hi {
-            for cc in c_lo..=c_hi {
-                let i = rr * wu + cc;
-                if m[i] == 0 && (src[i] - v0).abs() <= tolerance {
-                    m[i] = 255;
-                    stack.push((cc, rr));
-                }
-            }
-        }
-    }
+    grow_region(
+        wu,
+        hu,
+        Connectivity::Eight,
+        &mut reached,
+        [s],
+        |i| (src[i] - v0).abs() <= tolerance,
+        |i| m[i] = 255,
+    );
     mask
 }
 

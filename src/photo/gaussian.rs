@@ -62,6 +62,27 @@ pub fn gaussian(img: &GrayF32, sigma: f32) -> GrayF32 {
     GrayF32::from_raw(w, h, out).expect("size matches")
 }
 
+/// Gaussian along rows only (horizontal), edges clamped.
+pub fn gaussian_rows(img: &GrayF32, sigma: f32) -> GrayF32 {
+    let k = gaussian_kernel(sigma);
+    let r = (k.len() / 2) as i64;
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    let s = img.as_raw();
+    let mut out = vec![0f32; s.len()];
+    for y in 0..h {
+        let row = &s[(y * w) as usize..((y + 1) * w) as usize];
+        for x in 0..w {
+            let mut acc = 0.0;
+            for (j, &kv) in k.iter().enumerate() {
+                let xx = (x + j as i64 - r).clamp(0, w - 1);
+                acc += kv * row[xx as usize];
+            }
+            out[(y * w + x) as usize] = acc;
+        }
+    }
+    GrayF32::from_raw(w as u32, h as u32, out).expect("size matches")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

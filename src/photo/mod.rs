@@ -27,6 +27,7 @@ mod gaussian;
 mod invert;
 mod marching_squares;
 mod paper;
+mod region;
 mod robust;
 mod scale;
 mod sobel;
@@ -37,12 +38,13 @@ pub use background::remove_background;
 pub use chroma::{chroma_axis, chroma_cue, ChromaCue, CHROMA_MIN_SNR};
 pub use equalize::equalize;
 pub use flood::flood_fill;
-pub use gaussian::{gaussian, gaussian_kernel};
+pub use gaussian::{gaussian, gaussian_kernel, gaussian_rows};
 pub use invert::invert;
 pub use marching_squares::marching_squares;
+pub use region::{components, fill_holes, grow_region, ComponentStats, Connectivity};
 pub use robust::{
-    detect_block, detect_top_surface, detect_top_tilt, fill_holes, local_threshold, refine_edges,
-    remove_bottom_particles, BlockDetection, RobustParams,
+    detect_block, detect_top_surface, detect_top_tilt, local_threshold, local_two_class,
+    refine_edges, remove_bottom_particles, BlockDetection, LocalClasses, RobustParams,
 };
 pub use scale::{fit_walls, level_contour, pixel_to_mm, scale_to_mm, Scaled, WallLine};
 pub use sobel::sobel;
