@@ -25,7 +25,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
-use crate::photo::{contour_from_photo, level_contour, scale_to_mm, ContourParams, Method};
+use crate::photo::{contour_from_photo, contour_in_mm, ContourParams, Method};
 use crate::synth::transform::{apply, mat_inv};
 use crate::synth::{cases, render_pair, CaseSet, Truth};
 use std::path::PathBuf;
@@ -208,8 +208,7 @@ pub fn measure_photo(
     let truth_c = Contour::new(from_leftmost(truth_pts));
     let measured = if which == 0 {
         let len = truth.length_mm;
-        let levelled = level_contour(&out.pixel, out.top_y_px, out.top_col_px, out.top_slope);
-        match scale_to_mm(&levelled, len, Some(out.top_y_px)) {
+        match contour_in_mm(&out, len) {
             Ok(s) => Ok(s.contour),
             Err(e) => Err(e.to_string()),
         }

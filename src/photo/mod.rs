@@ -12,10 +12,14 @@
 //!   and sub-pixel edge placement at the intensity-gradient peak. Each choice and
 //!   what it fixes is documented in `robust.rs`.
 //!
-//! Pixel coordinates are `(column, row)` with the centre of pixel `(c, r)` at
-//! `(c, r)`, row down. Contours are counter-clockwise in the world sense (y up),
-//! i.e. with the block on the left when walking along the contour in the
-//! frame `(x = column, y = -row)`.
+//! Pixel convention (the crate's, see `lib.rs`; the `image`/`imageproc`
+//! convention): a pixel point is `[x, y]` = `(column, row)` with the centre of
+//! pixel `(c, r)` at `(c, r)`, row down; flat indices are `row * width +
+//! column`. Every `(column, row)`, `(x, y)` or `(c, r)` in this stage's
+//! documentation means that; only [`scale_to_mm`] leaves pixels for mm.
+//! Contours are counter-clockwise in the world sense (y up), i.e. with the
+//! block on the left when walking along the contour in the frame
+//! `(x = column, y = -row)`.
 
 pub mod align;
 mod background;
@@ -26,6 +30,7 @@ mod flood;
 mod gaussian;
 mod invert;
 mod marching_squares;
+mod measure;
 mod paper;
 mod region;
 mod robust;
@@ -41,6 +46,7 @@ pub use flood::flood_fill;
 pub use gaussian::{gaussian, gaussian_kernel, gaussian_rows};
 pub use invert::invert;
 pub use marching_squares::marching_squares;
+pub use measure::{contour_in_mm, measure_contour, MeasuredContour, ScaleSource};
 pub use region::{components, fill_holes, grow_region, ComponentStats, Connectivity};
 pub use robust::{
     detect_block, detect_top_surface, detect_top_tilt, local_threshold, local_two_class,

@@ -2,21 +2,12 @@
 
 use crate::error::{Error, Result};
 use crate::io::OutDir;
-use crate::photo::{
-    contour_from_photo, level_contour, scale_to_mm, ContourOutput, ContourParams, Scaled,
-};
+use crate::photo::{contour_from_photo, contour_in_mm, ContourParams};
 use std::path::{Path, PathBuf};
 
-/// What `treadwear contour` computes for one photo.
-#[derive(Debug, Clone)]
-pub struct ContourRun {
-    /// The pixel contour, stage images and timings.
-    pub output: ContourOutput,
-    /// The contour in mm with the scale and origin used.
-    pub scaled: Scaled,
-    /// Method name (`robust` or `paper`).
-    pub method: &'static str,
-}
+/// What `treadwear contour` computes for one photo: the contour stage's
+/// typed result (pixel contour, contour in mm, scale and its source).
+pub use crate::photo::MeasuredContour as ContourRun;
 
 pub use crate::io::read_photo;
 
@@ -34,18 +25,11 @@ pub fn contour_of_photo_file(
         Error::Stage { reason, .. } => Error::stage(ctx.clone(), reason),
         other => other,
     })?;
-    let levelled = level_contour(
-        &output.pixel,
-        output.top_y_px,
-        output.top_col_px,
-        output.top_slope,
-    );
-    let scaled = scale_to_mm(&levelled, length_mm, Some(output.top_y_px))
-        .map_err(|e| Error::stage(ctx.clone(), e))?;
+    let scaled = contour_in_mm(&output, length_mm).map_err(|e| Error::stage(ctx.clone(), e))?;
     Ok(ContourRun {
         output,
         scaled,
-        method: params.method.name(),
+        method: params.method,
     })
 }
 
@@ -85,14 +69,14 @@ pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_jso
     let total: f64 = run.output.stage_wall_s.iter().map(|s| s.1).sum();
     serde_json::json!({
         "photo": photo.display().to_string(),
-        "method": run.method,
+        "method": run.method.name(),
         "length_mm": length_mm,
         "px_per_mm": run.scaled.px_per_mm,
         "top_y_px": run.scaled.top_y_px,
         "x0_px": run.scaled.x0_px,
         "top_slope": run.output.top_slope,
         "top_col_px": run.output.top_col_px,
-        "scale_from": if run.scaled.walls.is_some() { "wall lines" } else { "extreme points" },
+        "scale_from": run.scaled.source().name(),
         "seed_px": run.output.seed_px,
         "block_mask_bbox": run.output.block_mask_bbox,
         "n_points": run.scaled.contour.points.len(),

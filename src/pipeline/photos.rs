@@ -12,9 +12,7 @@ use crate::geometry::Contour;
 use crate::io::{png_bytes, read_photo};
 use crate::io::{read_csv, read_toml, OutDir};
 use crate::photo::align::{self, AlignParams, Alignment, Exclusion};
-use crate::photo::{
-    contour_from_photo, level_contour, pixel_to_mm, scale_to_mm, ContourParams, PixelContour,
-};
+use crate::photo::{contour_from_photo, ContourParams, PixelContour, Scaled};
 use image::{GrayImage, Rgb, RgbImage};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -58,10 +56,9 @@ pub struct PairResult {
     /// Both contours in the before photo's mm frame.
     pub before_mm: Contour,
     pub after_mm: Contour,
-    /// Scaling of the before photo.
-    pub px_per_mm: f64,
-    pub x0_px: f64,
-    pub top_y_px: f64,
+    /// Scaling of the before photo (px per mm, origin, scale source),
+    /// which also scales the after contour.
+    pub scale: Scaled,
     /// Wear.
     pub wear: PhotoWear,
     /// Grey photos (for the debug image).
@@ -106,34 +103,6 @@ pub fn align_pair(
     Ok((al, [gb, ga], wall, cpu))
 }
 
-/// The before contour and the after contour mapped into the before frame,
-/// both in undistorted before-photo px (`U(b)` and `S^{-1}(U(a))`), and the
-/// top row undistorted at the before contour's middle column (with a lens the
-/// level top line of the photo is slightly bent; its row at the block's
-/// middle is the one the scaling uses).
-fn undistorted_contours(
-    al: &Alignment,
-    before: &PixelContour,
-    after: &PixelContour,
-    top_y_px: f64,
-) -> (PixelContour, PixelContour, f64) {
-    let a2b = al.after_to_before();
-    let (lo, hi) = before
-        .points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-            (l.min(p[0]), h.max(p[0]))
-        });
-    let top = al.undistort([0.5 * (lo + hi), top_y_px])[1];
-    let b = before.points.iter().map(|&p| al.undistort(p)).collect();
-    let a = after
-        .points
-        .iter()
-        .map(|&q| a2b.apply(al.undistort(q)))
-        .collect();
-    (PixelContour::new(b), PixelContour::new(a), top)
-}
-
 /// The photo-pair chain (Section 2.5.1 and 3.3.2): contour of each photo,
 /// alignment on the scene around the block, the after contour mapped into
 /// the before photo, both scaled with the before photo's scale and origin,
@@ -151,37 +120,16 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     };
     let (al, gray, align_s, align_cpu_s) = align_pair(before, after, &ex, &p.align)?;
     let t1 = Instant::now();
-    let after_in_before = PixelContour::new(al.pair_map().after_to_before_all(&ca.pixel.points));
-    // The lens bends px -> mm too: both contours are scaled in undistorted
-    // (pinhole) px of the before photo (identity when k1 = 0).
-    let (before_u, after_u, top_u) = undistorted_contours(&al, &cb.pixel, &ca.pixel, cb.top_y_px);
-    // A before photo that is not level: both contours are levelled about the
-    // before photo's (undistorted) top line; a level camera is unchanged.
-    let (before_u, after_u, top_u) = if cb.top_slope == 0.0 {
-        (before_u, after_u, top_u)
-    } else {
-        let d = 0.25 * (cb.block_mask_bbox[2] as f64 - cb.block_mask_bbox[0] as f64).max(8.0);
-        let q0 = al.undistort([cb.top_col_px - d, cb.top_y_px - cb.top_slope * d]);
-        let q1 = al.undistort([cb.top_col_px + d, cb.top_y_px + cb.top_slope * d]);
-        let pivot = al.undistort([cb.top_col_px, cb.top_y_px]);
-        let slope = (q1[1] - q0[1]) / (q1[0] - q0[0]);
-        let level = |c: &PixelContour| level_contour(c, pivot[1], pivot[0], slope);
-        (level(&before_u), level(&after_u), pivot[1])
-    };
-    let scaled = scale_to_mm(&before_u, p.length_mm, Some(top_u))?;
-    let before_mm = scaled.contour.clone();
-    let after_mm = pixel_to_mm(&after_u, scaled.px_per_mm, scaled.x0_px, scaled.top_y_px);
-    let wear = photo_wear(&before_mm, &after_mm, &p.wear)?;
+    let pair = align::pair_in_mm(&al, &cb, &ca, p.length_mm)?;
+    let wear = photo_wear(&pair.before_mm, &pair.after_mm, &p.wear)?;
     Ok(PairResult {
         alignment: al,
         before_px: cb.pixel,
         after_px: ca.pixel,
-        after_in_before_px: after_in_before,
-        before_mm,
-        after_mm,
-        px_per_mm: scaled.px_per_mm,
-        x0_px: scaled.x0_px,
-        top_y_px: scaled.top_y_px,
+        after_in_before_px: pair.after_in_before_px,
+        before_mm: pair.before_mm,
+        after_mm: pair.after_mm,
+        scale: pair.scale,
         wear,
         gray,
         timing: PairTiming {
@@ -613,7 +561,7 @@ pub fn photos_command(
         worn_area_mm2: r.wear.worn_area_mm2,
         added_area_mm2: r.wear.added_area_mm2,
         alignment: AlignmentJson::new(&r.alignment, r.timing.align_s),
-        px_per_mm: r.px_per_mm,
+        px_per_mm: r.scale.px_per_mm,
         block_length_mm: t.length_mm,
         width_mm: t.width_mm,
         density_g_per_mm3: t.density_g_per_mm3,

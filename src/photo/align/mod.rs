@@ -35,6 +35,7 @@
 
 pub mod lens;
 pub mod orb;
+mod pair_frame;
 pub mod ransac;
 pub mod refine;
 pub mod transform;
@@ -45,6 +46,7 @@ pub mod opencv;
 
 pub use lens::{LensMode, LensParams, PairMap, RadialLens};
 pub use orb::{Descriptor, Keypoint, MatchParams, OrbParams};
+pub use pair_frame::{pair_in_mm, PairInMm};
 pub use ransac::{Model, RansacParams};
 pub use refine::RefineParams;
 pub use transform::Affine2;

@@ -86,18 +86,25 @@ pub fn warp_rgb(after: &RgbImage, before_to_after: &Affine2, width: u32, height:
         let mut y = m[1][1] * j as f64 + m[1][2];
         for o in row.chunks_exact_mut(3) {
             if x >= 0.0 && y >= 0.0 && x <= maxx && y <= maxy {
-                let x0 = (x as u32).min(aw.saturating_sub(2));
-                let y0 = (y as u32).min(ah.saturating_sub(2));
-                let fx = (x - x0 as f64) as f32;
-                let fy = (y - y0 as f64) as f32;
-                let i = ((y0 * aw + x0) * 3) as usize;
-                bilinear_rgb(src, i, (aw * 3) as usize, fx, fy, o);
+                sample_rgb(src, aw, ah, x, y, o);
             }
             x += m[0][0];
             y += m[1][0];
         }
     }
     RgbImage::from_raw(width, height, out).expect("buffer size")
+}
+
+/// Bilinear sample of an interleaved `aw x ah` RGB buffer at `(x, y)`
+/// (inside the photo) into `o`.
+#[inline]
+fn sample_rgb(src: &[u8], aw: u32, ah: u32, x: f64, y: f64, o: &mut [u8]) {
+    let x0 = (x as u32).min(aw.saturating_sub(2));
+    let y0 = (y as u32).min(ah.saturating_sub(2));
+    let fx = (x - x0 as f64) as f32;
+    let fy = (y - y0 as f64) as f32;
+    let i = ((y0 * aw + x0) * 3) as usize;
+    bilinear_rgb(src, i, (aw * 3) as usize, fx, fy, o);
 }
 
 /// Bilinear sample of an interleaved RGB buffer: `i` is the index of the
@@ -135,18 +142,12 @@ pub fn warp_rgb_pair(after: &RgbImage, map: &PairMap, width: u32, height: u32) -
     let src = after.as_raw();
     let mut out = vec![0u8; (width * height * 3) as usize];
     let (maxx, maxy) = ((aw - 1) as f64, (ah - 1) as f64);
-    let k = (aw * 3) as usize;
     for j in 0..height as usize {
         let row = &mut out[j * width as usize * 3..(j + 1) * width as usize * 3];
         for (i, o) in row.chunks_exact_mut(3).enumerate() {
             let [x, y] = grid.at(i, j);
             if x >= 0.0 && y >= 0.0 && x <= maxx && y <= maxy {
-                let x0 = (x as u32).min(aw.saturating_sub(2));
-                let y0 = (y as u32).min(ah.saturating_sub(2));
-                let fx = (x - x0 as f64) as f32;
-                let fy = (y - y0 as f64) as f32;
-                let s = ((y0 * aw + x0) * 3) as usize;
-                bilinear_rgb(src, s, k, fx, fy, o);
+                sample_rgb(src, aw, ah, x, y, o);
             }
         }
     }

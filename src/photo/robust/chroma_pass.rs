@@ -10,6 +10,28 @@ use crate::photo::chroma::{ChromaCue, CHROMA_MIN_SNR};
 use crate::photo::region::{fill_holes_bool, keep_component};
 use crate::photo::{gaussian_rows, GrayF32};
 
+/// Where the two sides of an edge are sampled along the normal, in model
+/// sigmas: beyond the blurred step (which reaches about 2 sigma), close
+/// enough that a shadow ramp has not yet changed the level much.
+const SIDE_SAMPLES: [f64; 3] = [2.0, 3.0, 4.0];
+/// Half-width of the majority vote along the contour, vertices.
+const MAJORITY_HALF: i64 = 10;
+/// Luma Weber contrast below which the chroma edge is taken (the luma edge
+/// would be displaced more than twice as much as the chroma edge).
+const MAX_LUMA_WEBER: f64 = 0.5;
+
+/// Sums of `img` at [`SIDE_SAMPLES`] model sigmas inside and outside `p`
+/// along the outward normal `nr`: `(inside, outside)`.
+fn side_sums(img: &GrayF32, p: [f64; 2], nr: [f64; 2], model_sigma: f64) -> (f64, f64) {
+    let (mut a, mut b) = (0.0, 0.0);
+    for k in SIDE_SAMPLES {
+        let t = k * model_sigma;
+        a += sample(img, p[0] - t * nr[0], p[1] - t * nr[1]);
+        b += sample(img, p[0] + t * nr[0], p[1] + t * nr[1]);
+    }
+    (a, b)
+}
+
 /// Median chroma contrast-to-noise of the points `at`: the chroma feature's
 /// mean at 2, 3, 4 `model_sigma` outside minus inside along the outward
 /// normal (as in `chroma_edge_points`), over the feature noise. NaN if no
@@ -25,14 +47,8 @@ pub(super) fn chroma_cnr(
     let mut r: Vec<f64> = (0..base.len())
         .filter(|&i| at[i])
         .map(|i| {
-            let (p, nr) = (base[i], normals[i]);
-            let (mut a, mut b) = (0.0, 0.0);
-            for k in [2.0, 3.0, 4.0] {
-                let t = k * model_sigma;
-                a += sample(feature, p[0] - t * nr[0], p[1] - t * nr[1]);
-                b += sample(feature, p[0] + t * nr[0], p[1] + t * nr[1]);
-            }
-            (b - a) / 3.0 / noise.max(1e-12)
+            let (a, b) = side_sums(feature, base[i], normals[i], model_sigma);
+            (b - a) / SIDE_SAMPLES.len() as f64 / noise.max(1e-12)
         })
         .collect();
     if r.is_empty() {
@@ -65,14 +81,9 @@ pub(super) fn chroma_edge_points(
 ) -> Vec<bool> {
     let n = base.len();
     let means = |img: &GrayF32, i: usize| -> (f64, f64) {
-        let (p, nr) = (base[i], normals[i]);
-        let (mut a, mut b) = (0.0, 0.0);
-        for k in [2.0, 3.0, 4.0] {
-            let t = k * model_sigma;
-            a += sample(img, p[0] - t * nr[0], p[1] - t * nr[1]);
-            b += sample(img, p[0] + t * nr[0], p[1] + t * nr[1]);
-        }
-        (a / 3.0, b / 3.0)
+        let (a, b) = side_sums(img, base[i], normals[i], model_sigma);
+        let k = SIDE_SAMPLES.len() as f64;
+        (a / k, b / k)
     };
     let raw: Vec<bool> = (0..n)
         .map(|i| {
@@ -83,10 +94,10 @@ pub(super) fn chroma_edge_points(
             } else {
                 0.0
             };
-            weber < 0.5 && f_out - f_in > CHROMA_MIN_SNR * cue.feature_noise
+            weber < MAX_LUMA_WEBER && f_out - f_in > CHROMA_MIN_SNR * cue.feature_noise
         })
         .collect();
-    let half = 10i64;
+    let half = MAJORITY_HALF;
     (0..n as i64)
         .map(|i| {
             let k = (-half..=half)
