@@ -148,74 +148,117 @@ impl WallLine {
 pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
     let p = &pixel.points;
     let n = p.len();
-    if n < 20 {
+    if n < WALL_MIN_CONTOUR_POINTS {
         return None;
     }
     let bottom = p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
     let hgt = bottom - top;
-    if hgt.is_nan() || hgt <= 10.0 {
+    if hgt.is_nan() || hgt <= WALL_MIN_HEIGHT_PX {
         return None;
     }
     let cmid = 0.5
         * (p.iter().map(|q| q[0]).fold(f64::INFINITY, f64::min)
             + p.iter().map(|q| q[0]).fold(f64::NEG_INFINITY, f64::max));
     // Outward normal x component (world-CCW contour, image coordinates),
-    // from the chord over +-3 vertices.
+    // from the chord over +-WALL_CHORD_HALF vertices.
+    let h = WALL_CHORD_HALF;
     let nx: Vec<f64> = (0..n)
         .map(|i| {
-            let a = p[(i + n - 3) % n];
-            let b = p[(i + 3) % n];
+            let a = p[(i + n - h) % n];
+            let b = p[(i + h) % n];
             let (tc, tr) = (b[0] - a[0], b[1] - a[1]);
             -tr / (tc * tc + tr * tr).sqrt().max(1e-12)
         })
         .collect();
-    let cos20 = 20f64.to_radians().cos();
-    let (r_lo, r_hi) = (top + 0.2 * hgt, top + 0.7 * hgt);
-    let mut out = Vec::with_capacity(2);
-    for sign in [-1.0, 1.0] {
-        let side = |i: usize| (p[i][0] - cmid) * sign > 0.0;
-        let mut pts: Vec<[f64; 2]> = (0..n)
-            .filter(|&i| side(i) && nx[i] * sign > cos20 && p[i][1] >= r_lo && p[i][1] <= r_hi)
+    let side = |sign: f64| WallSide {
+        p,
+        nx: &nx,
+        sign,
+        cmid,
+        top,
+        hgt,
+    };
+    Some([side(-1.0).fit()?, side(1.0).fit()?])
+}
+
+/// Contours with fewer points have no walls to fit.
+const WALL_MIN_CONTOUR_POINTS: usize = 20;
+/// Blocks lower than this (px, top to bottom) have no walls to fit.
+const WALL_MIN_HEIGHT_PX: f64 = 10.0;
+/// Half-width of the chord that gives the contour's normal, vertices (over
+/// the marching-squares staircase).
+const WALL_CHORD_HALF: usize = 3;
+/// Wall points have outward normals within this angle of horizontal, deg.
+const WALL_MAX_NORMAL_TILT_DEG: f64 = 20.0;
+/// The straight middle of a wall: rows from this fraction of the height
+/// below the top ...
+const WALL_ROWS_FROM: f64 = 0.2;
+/// ... to this fraction (above the rounded bottom corners).
+const WALL_ROWS_TO: f64 = 0.7;
+/// Fewest points of a wall line fit.
+const WALL_MIN_POINTS: usize = 10;
+/// Reweighting passes of the robust line fit.
+const WALL_FIT_PASSES: usize = 4;
+/// Points further from the line than this many robust sigmas (1.4826 x the
+/// median residual) are dropped in each pass ...
+const WALL_OUTLIER_SIGMAS: f64 = 3.0;
+/// ... but never closer than this, px (a clean wall fits to hundredths).
+const WALL_OUTLIER_MIN_PX: f64 = 0.25;
+/// A straight wall's fitted rows span at least this share of the height.
+const WALL_MIN_SPAN: f64 = 0.1;
+/// A straight wall's line fits its points to this RMS at most, px.
+const WALL_MAX_RMS_PX: f64 = 1.0;
+/// Points within this many RMS of the line (and [`WALL_ON_MIN_PX`]) are on
+/// the straight part.
+const WALL_ON_RMS: f64 = 3.0;
+/// Smallest band of the straight part, px.
+const WALL_ON_MIN_PX: f64 = 0.15;
+/// The straight part grows from the fitted rows while gaps stay below this
+/// many rows.
+const WALL_MAX_GAP_ROWS: f64 = 3.0;
+/// The tangent row is fitted to corner points that fall behind the line by
+/// this range of px (below, noise; above, the corner's far part) ...
+const CORNER_D_RANGE_PX: std::ops::RangeInclusive<f64> = 0.3..=3.0;
+/// ... within this share of the height beyond the straight part.
+const CORNER_REACH: f64 = 0.25;
+/// Fewest corner points for the tangent fit.
+const CORNER_MIN_POINTS: f64 = 5.0;
+
+/// One side of the block for [`fit_walls`]: `sign` -1 left, +1 right.
+struct WallSide<'a> {
+    p: &'a [[f64; 2]],
+    nx: &'a [f64],
+    sign: f64,
+    cmid: f64,
+    top: f64,
+    hgt: f64,
+}
+
+impl WallSide<'_> {
+    fn side(&self, q: [f64; 2]) -> bool {
+        (q[0] - self.cmid) * self.sign > 0.0
+    }
+
+    /// The wall line of this side, its straight part and its extreme column.
+    fn fit(&self) -> Option<WallLine> {
+        let (p, sign, hgt) = (self.p, self.sign, self.hgt);
+        let cos20 = WALL_MAX_NORMAL_TILT_DEG.to_radians().cos();
+        let (r_lo, r_hi) = (
+            self.top + WALL_ROWS_FROM * hgt,
+            self.top + WALL_ROWS_TO * hgt,
+        );
+        let pts: Vec<[f64; 2]> = (0..p.len())
+            .filter(|&i| {
+                self.side(p[i]) && self.nx[i] * sign > cos20 && p[i][1] >= r_lo && p[i][1] <= r_hi
+            })
             .map(|i| p[i])
             .collect();
-        if pts.len() < 10 {
+        if pts.len() < WALL_MIN_POINTS {
             return None;
         }
         let candidates = pts.len();
         let r0 = pts.iter().map(|q| q[1]).sum::<f64>() / pts.len() as f64;
-        let (mut a, mut b) = (0.0, 0.0);
-        for _ in 0..4 {
-            let m = pts.len() as f64;
-            let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
-            for q in &pts {
-                let x = q[1] - r0;
-                sx += x;
-                sy += q[0];
-                sxx += x * x;
-                sxy += x * q[0];
-            }
-            let den = m * sxx - sx * sx;
-            if den.abs() < 1e-9 {
-                return None;
-            }
-            b = (m * sxy - sx * sy) / den;
-            a = (sy - b * sx) / m;
-            let mut res: Vec<f64> = pts
-                .iter()
-                .map(|q| (q[0] - a - b * (q[1] - r0)).abs())
-                .collect();
-            res.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
-            let lim = (3.0 * 1.4826 * res[res.len() / 2]).max(0.25);
-            let kept: Vec<[f64; 2]> = pts
-                .iter()
-                .copied()
-                .filter(|q| (q[0] - a - b * (q[1] - r0)).abs() <= lim)
-                .collect();
-            if kept.len() < 10 {
-                return None;
-            }
-            pts = kept;
-        }
+        let (a, b, pts) = robust_line(pts, r0)?;
         let m = pts.len();
         let rms = (pts
             .iter()
@@ -230,80 +273,19 @@ pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
             });
         // Straight: the line keeps most candidates and fits them to a pixel
         // (a round side, e.g. a disc, does neither).
-        if fr1 - fr0 < 0.1 * hgt || 2 * m < candidates || rms > 1.0 {
+        if fr1 - fr0 < WALL_MIN_SPAN * hgt || 2 * m < candidates || rms > WALL_MAX_RMS_PX {
             return None;
         }
-        // Straight part: rows of this side's points on the line, grown from
-        // the fitted rows while the gaps stay small.
-        let tol = (3.0 * rms).max(0.15);
-        let mut on: Vec<f64> = (0..n)
-            .filter(|&i| side(i) && (p[i][0] - a - b * (p[i][1] - r0)).abs() <= tol)
-            .map(|i| p[i][1])
-            .collect();
-        on.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
-        let (mut lo, mut hi) = (fr0, fr1);
-        let start = on.partition_point(|&r| r < fr0);
-        for k in (0..start).rev() {
-            if lo - on[k] > 3.0 {
-                break;
-            }
-            lo = lo.min(on[k]);
-        }
-        for &r in on.iter().skip(on.partition_point(|&r| r <= fr1)) {
-            if r - hi > 3.0 {
-                break;
-            }
-            hi = hi.max(r);
-        }
         let line = |r: f64| a + b * (r - r0);
-        // The outer end of the straight part, and there the row where the
-        // contour leaves the line: beyond a tangent point a rounded corner
-        // of radius R falls behind the line by d = s^2 / (2 R) at a distance
-        // s, so sqrt(d) is linear in the row; a least-squares line through
-        // the points with 0.3 <= d <= 3 px gives the tangent row where it
-        // crosses zero (taking the end of the tolerance band instead would
-        // overshoot by sqrt(2 R tol) rows, a tenth of a px of column on a
-        // leaning wall).
+        let (lo, hi) = self.straight_rows([a, b, r0], rms, [fr0, fr1]);
         let outer_low = (line(hi) - line(lo)) * sign >= 0.0;
         let (end, dirn) = if outer_low { (fr1, 1.0) } else { (fr0, -1.0) };
-        let (mut n_t, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let mut s_max = 0f64;
-        for q in p {
-            let s_i = (q[1] - end) * dirn;
-            let d_i = (line(q[1]) - q[0]) * sign;
-            if (q[0] - cmid) * sign > 0.0
-                && s_i > 0.0
-                && s_i < 0.25 * hgt
-                && (0.3..=3.0).contains(&d_i)
-            {
-                let y = d_i.sqrt();
-                n_t += 1.0;
-                sx += s_i;
-                sy += y;
-                sxx += s_i * s_i;
-                sxy += s_i * y;
-                s_max = s_max.max(s_i);
-            }
-        }
-        let tangent = if n_t >= 5.0 {
-            let den = n_t * sxx - sx * sx;
-            let slope = if den.abs() > 1e-9 {
-                (n_t * sxy - sx * sy) / den
-            } else {
-                0.0
-            };
-            let icpt = (sy - slope * sx) / n_t;
-            let s_t = -icpt / slope;
-            (slope > 0.0 && (0.0..=s_max).contains(&s_t)).then_some(end + dirn * s_t)
-        } else {
-            None
-        };
-        let extreme_col = match tangent {
+        let extreme_col = match self.tangent_row(&line, end, dirn) {
             Some(rt) => line(rt),
             None if sign < 0.0 => line(lo).min(line(hi)),
             None => line(lo).max(line(hi)),
         };
-        out.push(WallLine {
+        Some(WallLine {
             a,
             b,
             r0,
@@ -311,9 +293,123 @@ pub fn fit_walls(pixel: &PixelContour, top: f64) -> Option<[WallLine; 2]> {
             extreme_col,
             points: m,
             rms_px: rms,
-        });
+        })
     }
-    Some([out[0], out[1]])
+
+    /// Straight part: rows of this side's points on the line `col = a + b
+    /// (row - r0)`, grown from the fitted rows `[fr0, fr1]` while the gaps
+    /// stay small.
+    fn straight_rows(&self, [a, b, r0]: [f64; 3], rms: f64, [fr0, fr1]: [f64; 2]) -> (f64, f64) {
+        let p = self.p;
+        let tol = (WALL_ON_RMS * rms).max(WALL_ON_MIN_PX);
+        let mut on: Vec<f64> = (0..p.len())
+            .filter(|&i| self.side(p[i]) && (p[i][0] - a - b * (p[i][1] - r0)).abs() <= tol)
+            .map(|i| p[i][1])
+            .collect();
+        on.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+        let (mut lo, mut hi) = (fr0, fr1);
+        let start = on.partition_point(|&r| r < fr0);
+        for k in (0..start).rev() {
+            if lo - on[k] > WALL_MAX_GAP_ROWS {
+                break;
+            }
+            lo = lo.min(on[k]);
+        }
+        for &r in on.iter().skip(on.partition_point(|&r| r <= fr1)) {
+            if r - hi > WALL_MAX_GAP_ROWS {
+                break;
+            }
+            hi = hi.max(r);
+        }
+        (lo, hi)
+    }
+
+    /// The row where the contour leaves the line at the outer end `end` of
+    /// the straight part (`dirn` the direction away from it): beyond a
+    /// tangent point a rounded corner of radius R falls behind the line by
+    /// d = s^2 / (2 R) at a distance s, so sqrt(d) is linear in the row; a
+    /// least-squares line through the points with d in
+    /// [`CORNER_D_RANGE_PX`] gives the tangent row where it crosses zero
+    /// (taking the end of the tolerance band instead would overshoot by
+    /// sqrt(2 R tol) rows, a tenth of a px of column on a leaning wall).
+    fn tangent_row(&self, line: &dyn Fn(f64) -> f64, end: f64, dirn: f64) -> Option<f64> {
+        let (n_t, sx, sy, sxx, sxy, s_max) = self.p.iter().fold(
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0f64),
+            |(n_t, sx, sy, sxx, sxy, s_max), q| {
+                let s_i = (q[1] - end) * dirn;
+                let d_i = (line(q[1]) - q[0]) * self.sign;
+                if self.side(*q)
+                    && s_i > 0.0
+                    && s_i < CORNER_REACH * self.hgt
+                    && CORNER_D_RANGE_PX.contains(&d_i)
+                {
+                    let y = d_i.sqrt();
+                    (
+                        n_t + 1.0,
+                        sx + s_i,
+                        sy + y,
+                        sxx + s_i * s_i,
+                        sxy + s_i * y,
+                        s_max.max(s_i),
+                    )
+                } else {
+                    (n_t, sx, sy, sxx, sxy, s_max)
+                }
+            },
+        );
+        if n_t < CORNER_MIN_POINTS {
+            return None;
+        }
+        let den = n_t * sxx - sx * sx;
+        let slope = if den.abs() > 1e-9 {
+            (n_t * sxy - sx * sy) / den
+        } else {
+            0.0
+        };
+        let icpt = (sy - slope * sx) / n_t;
+        let s_t = -icpt / slope;
+        (slope > 0.0 && (0.0..=s_max).contains(&s_t)).then_some(end + dirn * s_t)
+    }
+}
+
+/// Robust least-squares line `col = a + b (row - r0)` through `pts`:
+/// [`WALL_FIT_PASSES`] passes, each dropping the points beyond
+/// [`WALL_OUTLIER_SIGMAS`] robust sigmas. Returns `(a, b, kept points)`.
+fn robust_line(mut pts: Vec<[f64; 2]>, r0: f64) -> Option<(f64, f64, Vec<[f64; 2]>)> {
+    let (mut a, mut b) = (0.0, 0.0);
+    for _ in 0..WALL_FIT_PASSES {
+        let m = pts.len() as f64;
+        let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+        for q in &pts {
+            let x = q[1] - r0;
+            sx += x;
+            sy += q[0];
+            sxx += x * x;
+            sxy += x * q[0];
+        }
+        let den = m * sxx - sx * sx;
+        if den.abs() < 1e-9 {
+            return None;
+        }
+        b = (m * sxy - sx * sy) / den;
+        a = (sy - b * sx) / m;
+        let mut res: Vec<f64> = pts
+            .iter()
+            .map(|q| (q[0] - a - b * (q[1] - r0)).abs())
+            .collect();
+        res.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+        let lim = (WALL_OUTLIER_SIGMAS * 1.4826 * res[res.len() / 2]).max(WALL_OUTLIER_MIN_PX);
+        let kept: Vec<[f64; 2]> = pts
+            .iter()
+            .copied()
+            .filter(|q| (q[0] - a - b * (q[1] - r0)).abs() <= lim)
+            .collect();
+        if kept.len() < WALL_MIN_POINTS {
+            return None;
+        }
+        pts = kept;
+    }
+    Some((a, b, pts))
 }
 
 /// Level a pixel contour whose top surface is the tilted line

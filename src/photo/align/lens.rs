@@ -392,42 +392,7 @@ pub fn fit_radial(
         return None;
     }
     let (n, _, cost) = normal(&th, &w);
-    let sw: f64 = w.iter().sum();
-    let dof = 2.0 * sw - 5.0;
-    if dof <= 0.0 {
-        return None;
-    }
-    let cov = n.try_inverse()?;
-    // the residual-scale floor also bounds the noise variance from below, so
-    // that exact (noise-free) data do not claim a zero standard error
-    let sigma2 = (cost / dof).max(min_scale * min_scale);
-    // Cluster-robust (sandwich) covariance N^-1 B N^-1 with
-    // B = C/(C-1) sum_cells g_c g_c^T, g_c = sum_{i in cell} w_i J_i^T e_i,
-    // cells of R/3 x R/3 px on the before photo: LK errors of neighbouring
-    // patches share texture, compression and lighting and are correlated,
-    // which the classical formula ignores (it underestimates the error of
-    // k1 on undistorted photos, whose estimates scatter by more than it
-    // says). The larger of the two is reported.
-    let mut cells: std::collections::BTreeMap<(i64, i64), Vector5<f64>> = Default::default();
-    for ((x, y), &wi) in data.iter().zip(&w) {
-        if wi == 0.0 {
-            continue;
-        }
-        let (e, j) = residual_jacobian(&th, *x, *y);
-        let g = cells
-            .entry(((3.0 * x[0]).floor() as i64, (3.0 * x[1]).floor() as i64))
-            .or_insert_with(Vector5::zeros);
-        for (row, jr) in j.iter().enumerate() {
-            *g += wi * e[row] * Vector5::from_row_slice(jr);
-        }
-    }
-    let nc = cells.len() as f64;
-    let mut bm = Matrix5::zeros();
-    for g in cells.values() {
-        bm += g * g.transpose();
-    }
-    let sandwich = cov * bm * cov * (nc / (nc - 1.0).max(1.0));
-    let k1_se = (sigma2 * cov[(4, 4)]).max(sandwich[(4, 4)]).sqrt();
+    let k1_se = k1_standard_error(&data, &w, &th, &n, cost, min_scale)?;
     let [a, b, tx, ty, k1] = th;
     // Back to pixels: S(p) = A p + (c - A c + R t^).
     let similarity = Affine2 {
@@ -462,6 +427,64 @@ pub fn fit_radial(
         rms: (ss / kept.len().max(1) as f64).sqrt(),
         pairs: kept,
     })
+}
+
+/// Cells of the cluster-robust covariance per normalising radius (cells of
+/// R/3 x R/3 px): patches closer than that share texture, compression and
+/// lighting.
+const CELLS_PER_RADIUS: f64 = 3.0;
+
+/// Standard error of k1 at the solution `th` of [`fit_radial`] (normal
+/// matrix `n`, weighted cost `cost`, weights `w` of the normalised `data`;
+/// `min_scale` the residual-scale floor); `None` without degrees of freedom
+/// or with a singular normal matrix.
+fn k1_standard_error(
+    data: &[([f64; 2], [f64; 2])],
+    w: &[f64],
+    th: &[f64; 5],
+    n: &Matrix5<f64>,
+    cost: f64,
+    min_scale: f64,
+) -> Option<f64> {
+    let sw: f64 = w.iter().sum();
+    let dof = 2.0 * sw - 5.0;
+    if dof <= 0.0 {
+        return None;
+    }
+    let cov = n.try_inverse()?;
+    // the residual-scale floor also bounds the noise variance from below, so
+    // that exact (noise-free) data do not claim a zero standard error
+    let sigma2 = (cost / dof).max(min_scale * min_scale);
+    // Cluster-robust (sandwich) covariance N^-1 B N^-1 with
+    // B = C/(C-1) sum_cells g_c g_c^T, g_c = sum_{i in cell} w_i J_i^T e_i,
+    // cells of R/3 x R/3 px on the before photo: LK errors of neighbouring
+    // patches share texture, compression and lighting and are correlated,
+    // which the classical formula ignores (it underestimates the error of
+    // k1 on undistorted photos, whose estimates scatter by more than it
+    // says). The larger of the two is reported.
+    let mut cells: std::collections::BTreeMap<(i64, i64), Vector5<f64>> = Default::default();
+    for ((x, y), &wi) in data.iter().zip(w) {
+        if wi == 0.0 {
+            continue;
+        }
+        let (e, j) = residual_jacobian(th, *x, *y);
+        let g = cells
+            .entry((
+                (CELLS_PER_RADIUS * x[0]).floor() as i64,
+                (CELLS_PER_RADIUS * x[1]).floor() as i64,
+            ))
+            .or_insert_with(Vector5::zeros);
+        for (row, jr) in j.iter().enumerate() {
+            *g += wi * e[row] * Vector5::from_row_slice(jr);
+        }
+    }
+    let nc = cells.len() as f64;
+    let mut bm = Matrix5::zeros();
+    for g in cells.values() {
+        bm += g * g.transpose();
+    }
+    let sandwich = cov * bm * cov * (nc / (nc - 1.0).max(1.0));
+    Some((sigma2 * cov[(4, 4)]).max(sandwich[(4, 4)]).sqrt())
 }
 
 #[cfg(test)]
