@@ -322,14 +322,14 @@ pub(crate) fn contour_robust(
     // 7. Closing along the top surface line.
     let is_top = closing::top_zone(&base, &refined, &top, rp.edge_sigma_px as f64);
     let closed = closing::close_at_top(&refined, &is_top, &|c| top.at(c));
-    let points: Vec<[f64; 2]> = closed.iter().map(|&q| roi.to_photo(q)).collect();
+    let points: Vec<[f64; 2]> = closed.iter().map(|&q| roi.photo_point(q)).collect();
     if points.len() < MIN_OUTLINE_POINTS {
         return Err(no_block("the block outline is degenerate"));
     }
     let pixel = PixelContour::new(points);
     log.image("contour", || {
         let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
-        let local: Vec<[f64; 2]> = pixel.points.iter().map(|&q| roi.to_roi(q)).collect();
+        let local: Vec<[f64; 2]> = pixel.points.iter().map(|&q| roi.roi_point(q)).collect();
         draw::polyline(&mut im, &local, [0, 230, 0], true);
         for (q, &m) in refined.iter().zip(&measured) {
             if !m {
@@ -348,7 +348,7 @@ pub(crate) fn contour_robust(
         top_y_px: top.row + roi.y0 as f64,
         top_slope: top.slope,
         top_col_px: top.col + roi.x0 as f64,
-        seed_px: roi.to_photo([seed_local.0 as f64, seed_local.1 as f64]),
+        seed_px: roi.photo_point([seed_local.0 as f64, seed_local.1 as f64]),
     })
 }
 

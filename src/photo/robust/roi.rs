@@ -64,12 +64,12 @@ impl Roi {
     }
 
     /// ROI point -> photo point (px).
-    pub fn to_photo(&self, q: [f64; 2]) -> [f64; 2] {
+    pub fn photo_point(&self, q: [f64; 2]) -> [f64; 2] {
         [q[0] + self.x0 as f64, q[1] + self.y0 as f64]
     }
 
     /// Photo point -> ROI point (px).
-    pub fn to_roi(&self, q: [f64; 2]) -> [f64; 2] {
+    pub fn roi_point(&self, q: [f64; 2]) -> [f64; 2] {
         [q[0] - self.x0 as f64, q[1] - self.y0 as f64]
     }
 
