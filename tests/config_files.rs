@@ -1,4 +1,4 @@
-//! The one reader of the input files (`treadwear::config`, FORMATS.md):
+//! The one reader of the input files (`treadwear::config`, docs/formats.md):
 //! unknown keys in campaign.toml, test.toml and a parameter file are errors
 //! naming the file, the line and the key; a bad CSV value names the file,
 //! line and column; a parameter file sets the stage parameters; stage errors

@@ -1,4 +1,4 @@
-//! The campaign reader (`config::Campaign`, FORMATS.md): a campaign written in
+//! The campaign reader (`config::Campaign`, docs/formats.md): a campaign written in
 //! a temporary folder, the bundled samples/lab-a, and errors naming file, line, key.
 
 use std::path::{Path, PathBuf};

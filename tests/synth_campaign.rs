@@ -1,4 +1,4 @@
-//! The generated campaign against FORMATS.md and the paper's ranges, and
+//! The generated campaign against docs/formats.md and the paper's ranges, and
 //! the committed `samples/lab-a` against a fresh regeneration.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! `treadwear samples` run as a binary: writes test folders per FORMATS.md,
+//! `treadwear samples` run as a binary: writes test folders per docs/formats.md,
 //! and bad arguments exit with code 2 leaving nothing behind.
 
 use std::process::Command;

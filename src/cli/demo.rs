@@ -8,7 +8,7 @@ use std::path::PathBuf;
 /// Arguments of `treadwear demo`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Campaign folder (FORMATS.md).
+    /// Campaign folder (docs/formats.md).
     #[arg(long, default_value = "samples/lab-a")]
     pub campaign: PathBuf,
     /// Test folder under `<campaign>/tests/`.

@@ -72,7 +72,7 @@ impl AlignOpts {
 /// Arguments of `treadwear photos`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Test folder (FORMATS.md): test.toml, before.png, after.png, mass.csv;
+    /// Test folder (docs/formats.md): test.toml, before.png, after.png, mass.csv;
     /// campaign.toml two levels up gives the block width and density.
     pub testdir: PathBuf,
     /// Output folder (photos.json, contour and wear-profile CSVs, images).

@@ -1,4 +1,4 @@
-//! `campaign.toml` and its folder (FORMATS.md): block, rig, material, the two
+//! `campaign.toml` and its folder (docs/formats.md): block, rig, material, the two
 //! characteristics and the names of the validation tests.
 
 use super::error::ConfigError;
@@ -57,7 +57,7 @@ pub struct Campaign {
 }
 
 /// campaign.toml as written: every key optional here, so that the checks
-/// below can name the first missing or bad key in the order of FORMATS.md.
+/// below can name the first missing or bad key in the order of docs/formats.md.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CampaignToml {

@@ -1,5 +1,5 @@
 //! Input files -> validated typed values: the one reader of a campaign
-//! folder (FORMATS.md), its tests, the material and the stage parameter
+//! folder (docs/formats.md), its tests, the material and the stage parameter
 //! files.
 //!
 //! * [`Campaign`]: `campaign.toml` (block, rig, material inline or by path),

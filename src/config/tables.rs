@@ -1,8 +1,8 @@
-//! friction.csv and wear.csv (FORMATS.md): the quasi-steady friction and
+//! friction.csv and wear.csv (docs/formats.md): the quasi-steady friction and
 //! wear characteristics, one row per test condition. Every error names the
 //! file, the line and the column. Extra numeric columns are kept (candidate
 //! covariates for the residual analysis); extra non-numeric columns are
-//! rejected, since FORMATS.md allows only numeric extras.
+//! rejected, since docs/formats.md allows only numeric extras.
 
 use super::error::ConfigError;
 use crate::error::Result;
@@ -86,7 +86,7 @@ fn extras(t: &CsvTable, known: &[&str], line: usize, cells: &[String]) -> Result
                     line,
                     h,
                     format!(
-                        "extra column '{h}' must be numeric (found '{}'); FORMATS.md keeps only numeric extra columns",
+                        "extra column '{h}' must be numeric (found '{}'); docs/formats.md keeps only numeric extra columns",
                         cells[i]
                     ),
                 )

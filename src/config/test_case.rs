@@ -1,4 +1,4 @@
-//! A validation wear test `tests/<name>/` (FORMATS.md): `test.toml`, the
+//! A validation wear test `tests/<name>/` (docs/formats.md): `test.toml`, the
 //! weighed mass series `mass.csv` and the photos, each optional except
 //! `test.toml` (labs weigh more often than they photograph).
 

@@ -1,4 +1,4 @@
-//! Minimal CSV reader for the numeric tables of `FORMATS.md`: a header line,
+//! Minimal CSV reader for the numeric tables of `docs/formats.md`: a header line,
 //! comma-separated values, `#` comment lines and blank lines skipped. Every
 //! error names the file, the 1-based line and the column.
 

@@ -171,7 +171,9 @@ pub struct ContourOutput {
     pub pixel: PixelContour,
     /// Debug image per stage (empty unless `debug_images`), in stage order.
     pub stages: Vec<(String, RgbImage)>,
-    /// Wall time per stage in seconds, in stage order.
+    /// Wall time per step in seconds, in step order: filled in by a caller
+    /// that timed the run through [`contour_from_photo_steps`] (the stage
+    /// reads no clock); empty otherwise.
     pub stage_wall_s: Vec<(String, f64)>,
     /// Bounding box of the final block mask `[col_min, row_min, col_max, row_max]`.
     pub block_mask_bbox: [u32; 4],
@@ -217,10 +219,20 @@ pub enum ContourError {
 /// Photo -> closed sub-pixel block contour (Section 2.5.1), by the method in
 /// `params`.
 pub fn contour_from_photo(img: &RgbImage, params: &ContourParams) -> crate::Result<ContourOutput> {
+    contour_from_photo_steps(img, params, &mut |_| {})
+}
+
+/// [`contour_from_photo`], reporting the end of each step of the chain to
+/// `on_step` (its name), so that the caller can time the steps.
+pub fn contour_from_photo_steps(
+    img: &RgbImage,
+    params: &ContourParams,
+    on_step: &mut dyn FnMut(&str),
+) -> crate::Result<ContourOutput> {
     validate(params)?;
     let out = match params.method {
-        Method::Robust => robust::contour_robust(img, params)?,
-        Method::Paper => paper::contour_paper(img, params)?,
+        Method::Robust => robust::contour_robust(img, params, on_step)?,
+        Method::Paper => paper::contour_paper(img, params, on_step)?,
     };
     Ok(out)
 }

@@ -6,7 +6,6 @@ use super::{
     remove_background, sobel, to_gray, ContourError, ContourOutput, ContourParams, PixelContour,
 };
 use image::RgbImage;
-use std::time::Instant;
 
 /// Section 2.5.1 as written: histogram equalization (Fig. 9a), colour
 /// inversion (9b), background deletion at a minimal blue of `blue_min` (9c),
@@ -23,15 +22,11 @@ use std::time::Instant;
 pub(crate) fn contour_paper(
     img: &RgbImage,
     p: &ContourParams,
+    on_step: &mut dyn FnMut(&str),
 ) -> Result<ContourOutput, ContourError> {
     let (w, h) = img.dimensions();
     let mut stages = Vec::new();
-    let mut walls = Vec::new();
-    let mut t = Instant::now();
-    let mut lap = |name: &str, walls: &mut Vec<(String, f64)>| {
-        walls.push((name.to_string(), t.elapsed().as_secs_f64()));
-        t = Instant::now();
-    };
+    let mut lap = |name: &str| on_step(name);
     let seed = match p.seed_px {
         Some(s) => {
             if !(s[0] >= 0.0 && s[1] >= 0.0 && s[0] < w as f64 && s[1] < h as f64) {
@@ -45,7 +40,7 @@ pub(crate) fn contour_paper(
         }
         None => super::detect_block(img, &p.robust)?.seed_px,
     };
-    lap("seed", &mut walls);
+    lap("seed");
     let eq = equalize(img);
     if p.debug_images {
         stages.push(("equalized".to_string(), draw::rgbf_to_u8(&eq)));
@@ -55,13 +50,13 @@ pub(crate) fn contour_paper(
     if p.debug_images {
         stages.push(("inverted".to_string(), draw::rgbf_to_u8(&inv)));
     }
-    lap("equalize_invert", &mut walls);
+    lap("equalize_invert");
     let bg = remove_background(&inv, p.blue_min);
     drop(inv);
     if p.debug_images {
         stages.push(("background_removed".to_string(), draw::rgbf_to_u8(&bg)));
     }
-    lap("background", &mut walls);
+    lap("background");
     let g = to_gray(&bg);
     drop(bg);
     let s = sobel(&g);
@@ -70,12 +65,12 @@ pub(crate) fn contour_paper(
         let max = s.as_raw().iter().cloned().fold(0f32, f32::max).max(1e-6);
         stages.push(("sobel".to_string(), draw::gray_to_rgb(&s, 0.0, max, true)));
     }
-    lap("sobel", &mut walls);
+    lap("sobel");
     let seed_u = (seed[0].round() as u32, seed[1].round() as u32);
     let flood = flood_fill(&s, seed_u, p.flood_tolerance);
     drop(s);
     let filled = flood.as_raw().iter().filter(|&&v| v > 0).count();
-    lap("flood", &mut walls);
+    lap("flood");
     let mut gray = gray_of(img);
     for (v, &f) in gray.iter_mut().zip(flood.as_raw()) {
         if f > 0 {
@@ -90,7 +85,7 @@ pub(crate) fn contour_paper(
             draw::gray_to_rgb(&gs, 0.0, 1.0, false),
         ));
     }
-    lap("gaussian", &mut walls);
+    lap("gaussian");
     let contours = marching_squares(&gs, p.contour_level);
     drop(gs);
     let best = contours
@@ -118,7 +113,7 @@ pub(crate) fn contour_paper(
             ),
         });
     }
-    lap("marching_squares", &mut walls);
+    lap("marching_squares");
     let pixel = PixelContour::new(poly);
     let (mut b, mut rmin) = ([f64::INFINITY, f64::INFINITY, 0f64, 0f64], f64::INFINITY);
     for q in &pixel.points {
@@ -143,7 +138,7 @@ pub(crate) fn contour_paper(
     Ok(ContourOutput {
         pixel,
         stages,
-        stage_wall_s: walls,
+        stage_wall_s: Vec::new(),
         block_mask_bbox: bbox,
         top_y_px: p.top_y_px.unwrap_or(rmin),
         top_slope: 0.0,

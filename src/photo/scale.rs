@@ -2,7 +2,7 @@
 
 use super::PixelContour;
 use crate::error::{Error, Result};
-use crate::geometry::Contour;
+use crate::polygon::Contour;
 
 /// A contour scaled to millimetres with the scale and origin that were used.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,7 +42,7 @@ pub struct Scaled {
 /// straight sides), the extreme points are used as the paper does.
 ///
 /// The top surface row is `top_y_px` when given (the paper's user-defined
-/// top, FORMATS.md `top_y_px`), else the topmost contour row: the contour
+/// top, docs/formats.md `top_y_px`), else the topmost contour row: the contour
 /// chains of this module close along the top surface row, so their topmost
 /// row is the top surface.
 pub fn scale_to_mm(pixel: &PixelContour, length_mm: f64, top_y_px: Option<f64>) -> Result<Scaled> {

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::OutDir;
-use crate::photo::{contour_from_photo, contour_in_mm, ContourParams};
+use crate::photo::{contour_from_photo_steps, contour_in_mm, ContourParams};
 use std::path::{Path, PathBuf};
 
 /// What `treadwear contour` computes for one photo: the contour stage's
@@ -21,7 +21,13 @@ pub fn contour_of_photo_file(
     check_length(photo, length_mm)?;
     let img = read_photo(photo)?;
     let ctx = photo.display().to_string();
-    let output = contour_from_photo(&img, params).map_err(|e| Error::context(ctx.clone(), e))?;
+    let (mut t, mut walls) = (std::time::Instant::now(), Vec::new());
+    let mut output = contour_from_photo_steps(&img, params, &mut |name| {
+        walls.push((name.to_string(), t.elapsed().as_secs_f64()));
+        t = std::time::Instant::now();
+    })
+    .map_err(|e| Error::context(ctx.clone(), e))?;
+    output.stage_wall_s = walls;
     let scaled = contour_in_mm(&output, length_mm).map_err(|e| Error::context(ctx.clone(), e))?;
     Ok(ContourRun {
         output,

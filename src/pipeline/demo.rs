@@ -29,7 +29,7 @@ const PHOTO_IMAGES: [&str; 3] = ["after_warped.png", "matches.png", "overlay.png
 /// What the demo runs on.
 #[derive(Debug, Clone)]
 pub struct DemoJob {
-    /// Campaign folder (FORMATS.md).
+    /// Campaign folder (docs/formats.md).
     pub campaign: PathBuf,
     /// Test folder name under `<campaign>/tests/`.
     pub test: String,
@@ -59,7 +59,7 @@ pub fn run_demo(job: &DemoJob) -> Result<DemoSummary> {
     if !test_dir.is_dir() {
         return Err(Error::config(
             test_dir,
-            "test folder not found (expected <campaign>/tests/<name>/ as in FORMATS.md)",
+            "test folder not found (expected <campaign>/tests/<name>/ as in docs/formats.md)",
         ));
     }
     let inputs = read_test_folder(&test_dir)?;

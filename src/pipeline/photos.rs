@@ -3,7 +3,7 @@
 //! [`measure_pair`] is the photo-pair chain on values (contours of both
 //! photos, alignment, the after contour in the before frame, scaling to mm,
 //! wear); [`photos_command`] and [`align_command`] read a test folder
-//! (FORMATS.md) or two photos and write the results through a staged
+//! (docs/formats.md) or two photos and write the results through a staged
 //! [`OutDir`].
 
 use crate::compare::{photo_wear, PhotoWear, PhotoWearParams};
@@ -98,7 +98,12 @@ pub fn align_pair(
     let t0 = Instant::now();
     let gb = align::to_gray(before);
     let ga = align::to_gray(after);
-    let al = align::align(&gb, &ga, exclude, params)?;
+    let (mut t, mut walls) = (Instant::now(), Vec::new());
+    let mut al = align::align_steps(&gb, &ga, exclude, params, &mut |name| {
+        walls.push((name, t.elapsed().as_secs_f64()));
+        t = Instant::now();
+    })?;
+    al.stage_wall_s = walls;
     let wall = t0.elapsed().as_secs_f64();
     let cpu = c0.zip(thread_cpu_s()).map(|(a, b)| b - a);
     Ok((al, [gb, ga], wall, cpu))
@@ -162,7 +167,7 @@ pub struct TestInputs {
     pub notes: Vec<String>,
 }
 
-/// Read a test folder (FORMATS.md) for the photo chain: `test.toml`, both
+/// Read a test folder (docs/formats.md) for the photo chain: `test.toml`, both
 /// photos, `mass.csv` if present, and the block keys of `campaign.toml` two
 /// levels up if present (else the paper's block, with a note).
 pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {

@@ -1,5 +1,5 @@
 //! `treadwear samples`: render synthetic cases and write them as test
-//! folders (per `FORMATS.md`) with their `truth.json`.
+//! folders (per `docs/formats.md`) with their `truth.json`.
 
 use crate::error::{Error, Result};
 use crate::io::OutDir;
@@ -37,7 +37,7 @@ pub struct TestConditions {
 
 pub use crate::io::png_bytes;
 
-/// `test.toml` of a rendered case, with the comments of `FORMATS.md`.
+/// `test.toml` of a rendered case, with the comments of `docs/formats.md`.
 pub fn test_toml(cond: &TestConditions, truth: &Truth) -> String {
     let t = truth.top_y_px;
     format!(
@@ -208,7 +208,7 @@ pub fn campaign_spec(name: &str, seed: u64, px_per_mm: f64) -> Result<CampaignSp
     }
 }
 
-/// Everything of a campaign folder per `FORMATS.md`, in memory:
+/// Everything of a campaign folder per `docs/formats.md`, in memory:
 /// campaign.toml, material.toml, friction.csv, wear.csv and tests/<name>/
 /// with test.toml, mass.csv, before.png, after.png and truth.json.
 pub fn campaign_files(c: &CampaignSpec) -> Result<(Files, Vec<CaseReport>)> {

@@ -1,4 +1,4 @@
-//! Synthetic lab data of a campaign (`FORMATS.md`): friction and wear
+//! Synthetic lab data of a campaign (`docs/formats.md`): friction and wear
 //! characteristics over the paper's test grid, the material file, and
 //! validation wear tests with weighed mass loss and photos.
 //!

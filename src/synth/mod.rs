@@ -20,7 +20,7 @@
 //!   imaging chain (linear light, PSF, lens distortion, tone curve, Bayer
 //!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
 //! - [`campaign`]: friction and wear characteristics, material file and
-//!   validation tests of a sample campaign (`FORMATS.md`).
+//!   validation tests of a sample campaign (`docs/formats.md`).
 //!
 //! The random draws come from the crate's generator, [`crate::rng::Rng`].
 

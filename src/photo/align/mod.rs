@@ -227,7 +227,9 @@ pub struct Alignment {
     pub residual_px: f64,
     /// Keypoints and matches for the debug image.
     pub debug: MatchDebug,
-    /// Wall time per step, s, in order.
+    /// Wall time per step, s, in order: filled in by a caller that timed
+    /// the run through [`align_steps`] (the stage reads no clock); empty
+    /// otherwise.
     pub stage_wall_s: Vec<(&'static str, f64)>,
 }
 
@@ -299,6 +301,18 @@ pub fn align(
     exclude: &Exclusion,
     params: &AlignParams,
 ) -> Result<Alignment, AlignError> {
+    align_steps(before, after, exclude, params, &mut |_| {})
+}
+
+/// [`align`], reporting the end of each step (downsample, orb, match,
+/// ransac, refine, lens) to `on_step`, so that the caller can time them.
+pub fn align_steps(
+    before: &GrayImage,
+    after: &GrayImage,
+    exclude: &Exclusion,
+    params: &AlignParams,
+    on_step: &mut dyn FnMut(&'static str),
+) -> Result<Alignment, AlignError> {
     for img in [before, after] {
         let (w, h) = img.dimensions();
         if w < 64 || h < 64 {
@@ -309,7 +323,7 @@ pub fn align(
         }
     }
     match params.backend {
-        Backend::Native => align_native(before, after, exclude, params),
+        Backend::Native => align_native(before, after, exclude, params, on_step),
         #[cfg(feature = "opencv")]
         Backend::OpenCv => opencv::align_opencv(before, after, exclude, params),
         #[cfg(not(feature = "opencv"))]
@@ -373,13 +387,9 @@ fn align_native(
     after: &GrayImage,
     exclude: &Exclusion,
     params: &AlignParams,
+    on_step: &mut dyn FnMut(&'static str),
 ) -> Result<Alignment, AlignError> {
-    let mut clock = std::time::Instant::now();
-    let mut stages = Vec::new();
-    let mut lap = |name: &'static str| {
-        stages.push((name, clock.elapsed().as_secs_f64()));
-        clock = std::time::Instant::now();
-    };
+    let mut lap = |name: &'static str| on_step(name);
     let ex_b = Exclusion::grown(&exclude.before, params.exclude_grow);
     let ex_a = Exclusion::grown(&exclude.after, params.exclude_grow);
     let fb = work_factor(before.width(), before.height(), params.work_max_dim);
@@ -511,7 +521,7 @@ fn align_native(
         refined,
         residual_px: residual,
         debug,
-        stage_wall_s: stages,
+        stage_wall_s: Vec::new(),
     })
 }
 

@@ -5,8 +5,8 @@
 
 use super::Alignment;
 use crate::error::Result;
-use crate::geometry::Contour;
 use crate::photo::{level_contour, pixel_to_mm, scale_to_mm, ContourOutput, PixelContour, Scaled};
+use crate::polygon::Contour;
 
 /// Half the base over which the tilt of the before photo's top line is
 /// re-measured after undistortion, as a fraction of the block's width

@@ -122,7 +122,6 @@ use super::{
 };
 use image::RgbImage;
 use roi::Roi;
-use std::time::Instant;
 use threshold::ThresholdField;
 use top::TopLine;
 
@@ -152,21 +151,19 @@ fn no_block(reason: impl Into<String>) -> ContourError {
     }
 }
 
-/// Debug images and wall times of the chain's steps.
-struct StageLog {
+/// Debug images of the chain's steps, and the caller's step sink.
+struct StageLog<'s> {
     debug_images: bool,
     stages: Vec<(String, RgbImage)>,
-    walls: Vec<(String, f64)>,
-    clock: Instant,
+    on_step: &'s mut dyn FnMut(&str),
 }
 
-impl StageLog {
-    fn new(debug_images: bool) -> Self {
+impl<'s> StageLog<'s> {
+    fn new(debug_images: bool, on_step: &'s mut dyn FnMut(&str)) -> Self {
         StageLog {
             debug_images,
             stages: Vec::new(),
-            walls: Vec::new(),
-            clock: Instant::now(),
+            on_step,
         }
     }
 
@@ -177,11 +174,9 @@ impl StageLog {
         }
     }
 
-    /// The wall time since the last lap ends the step `name`.
+    /// The step `name` has ended (reported to the caller's sink).
     fn lap(&mut self, name: &str) {
-        self.walls
-            .push((name.to_string(), self.clock.elapsed().as_secs_f64()));
-        self.clock = Instant::now();
+        (self.on_step)(name);
     }
 }
 
@@ -197,9 +192,10 @@ fn tinted(smooth: &GrayF32, mask: &[bool], rgb: [u8; 3], alpha: f32) -> RgbImage
 pub(crate) fn contour_robust(
     img: &RgbImage,
     p: &ContourParams,
+    on_step: &mut dyn FnMut(&str),
 ) -> Result<ContourOutput, ContourError> {
     let rp = &p.robust;
-    let mut log = StageLog::new(p.debug_images);
+    let mut log = StageLog::new(p.debug_images, on_step);
 
     // 1. Downsampled detection and automatic seed.
     let det = detect_block(img, rp)?;
@@ -343,7 +339,7 @@ pub(crate) fn contour_robust(
     Ok(ContourOutput {
         pixel,
         stages: log.stages,
-        stage_wall_s: log.walls,
+        stage_wall_s: Vec::new(),
         block_mask_bbox: roi.mask_bbox(&region),
         top_y_px: top.row + roi.y0 as f64,
         top_slope: top.slope,

@@ -211,7 +211,10 @@ fn particles_noise_defocus_and_strong_gradient_are_handled() {
         debug_images: true,
         ..ContourParams::default()
     };
-    let out = contour_from_photo(&s.render(), &p).unwrap();
+    let mut steps = Vec::new();
+    let out =
+        crate::photo::contour_from_photo_steps(&s.render(), &p, &mut |n| steps.push(n.to_string()))
+            .unwrap();
     let (rms, mx, _) = bottom_errors(&s, &out.pixel.points);
     assert!(rms < 0.12 && mx < 0.5, "bottom rms {rms} max {mx} px");
     let names: Vec<&str> = out.stages.iter().map(|s| s.0.as_str()).collect();
@@ -219,7 +222,7 @@ fn particles_noise_defocus_and_strong_gradient_are_handled() {
         names,
         ["detect", "threshold", "top_surface", "particles", "contour"]
     );
-    assert_eq!(out.stage_wall_s.len(), 5);
+    assert_eq!(steps.len(), 5, "{steps:?}");
 }
 
 #[test]

@@ -1,6 +1,13 @@
 //! Closed polygons as point lists `[x, y]`: the shoelace area and the
 //! even-odd point-in-polygon test, used by every stage (photo pixels, mm
 //! contours, generated shapes). The first point is not repeated at the end.
+//!
+//! [`Contour`] (a closed polyline in mm, the world frame) lives here too: the
+//! photo stage's scaling step makes it and every stage downstream takes it,
+//! so it belongs to the foundation rather than to one of them.
+
+mod contour;
+pub use contour::Contour;
 
 /// Signed area by the shoelace formula,
 /// `A = 1/2 sum_i (x_i y_{i+1} - x_{i+1} y_i)`: positive when the points run
