@@ -36,6 +36,39 @@ use image::RgbImage;
 /// ratio's noise, for the chroma cue to be used.
 pub const CHROMA_MIN_SNR: f64 = 8.0;
 
+/// Norm below which a colour counts as black (RGB in [0, 1]): no direction.
+const MIN_COLOUR_NORM: f64 = 1e-6;
+/// Norm of the board direction's part orthogonal to the rubber's below which
+/// the two directions coincide (no chroma contrast).
+const MIN_ORTHOGONAL_NORM: f64 = 1e-4;
+/// Distance of the pixel pairs of the noise estimate, px: beyond the
+/// smoothing's correlation length.
+const NOISE_PAIR_GAP_PX: usize = 4;
+/// Median absolute deviation to standard deviation of a normal law.
+const MAD_TO_SD: f64 = 1.4826;
+/// Floor of the ratio noise in the separation, against division by zero.
+const MIN_RATIO_NOISE: f64 = 1e-12;
+/// Fewest block rows below the top, px, for the samples to be taken.
+const MIN_BLOCK_HEIGHT_PX: f64 = 8.0;
+/// Start of the middle half of the block's rows and columns (rubber
+/// samples), and the board's sample rows below the top, as a fraction of
+/// the block height: clear of the glue and the mount.
+const INNER_FROM_FRAC: f64 = 0.25;
+/// End of the middle half of the block's rows (rubber samples), as a
+/// fraction of the block height.
+const INNER_TO_FRAC: f64 = 0.75;
+/// Sampling step of the rubber pixels, px (rows and columns).
+const RUBBER_SAMPLE_STEP: usize = 2;
+/// Sampling step of the board pixels, px (rows and columns).
+const BOARD_SAMPLE_STEP: usize = 3;
+/// Fewest rubber, board and board-direction samples for the medians.
+const MIN_SAMPLES: usize = 50;
+/// Norm (RGB in [0, 1]) below which a board pixel is too dark to give a
+/// colour direction.
+const MIN_BOARD_PIXEL_NORM: f64 = 0.02;
+/// Smoothed channel sum below which the chroma ratio is set to 0 (black).
+const MIN_CHANNEL_SUM: f32 = 1e-3;
+
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -50,7 +83,7 @@ fn norm(a: [f64; 3]) -> f64 {
 /// colour is black or the two directions coincide (no chroma contrast).
 pub fn chroma_axis(rubber: [f64; 3], board: [f64; 3]) -> Option<[f64; 3]> {
     let (nr, nb) = (norm(rubber), norm(board));
-    if nr < 1e-6 || nb < 1e-6 {
+    if nr < MIN_COLOUR_NORM || nb < MIN_COLOUR_NORM {
         return None;
     }
     let r = [rubber[0] / nr, rubber[1] / nr, rubber[2] / nr];
@@ -58,7 +91,7 @@ pub fn chroma_axis(rubber: [f64; 3], board: [f64; 3]) -> Option<[f64; 3]> {
     let d = dot(b, r);
     let p = [b[0] - d * r[0], b[1] - d * r[1], b[2] - d * r[2]];
     let np = norm(p);
-    (np > 1e-4).then(|| [p[0] / np, p[1] / np, p[2] / np])
+    (np > MIN_ORTHOGONAL_NORM).then(|| [p[0] / np, p[1] / np, p[2] / np])
 }
 
 /// Median of a sample (upper median, by selection); NaN when empty.
@@ -73,17 +106,18 @@ fn median(v: &mut [f64]) -> f64 {
     .1
 }
 
-/// Robust noise of `img` over the positions `at` (flat indices): 1.4826 x
-/// the median absolute difference of pixels 4 px apart in a row, / sqrt(2).
+/// Robust noise of `img` over the positions `at` (flat indices):
+/// `MAD_TO_SD` x the median absolute difference of pixels
+/// `NOISE_PAIR_GAP_PX` apart in a row, / sqrt(2).
 fn local_noise(img: &GrayF32, at: &[usize]) -> f64 {
     let w = img.width() as usize;
     let v = img.as_raw();
     let mut d: Vec<f64> = at
         .iter()
-        .filter(|&&i| i % w + 4 < w)
-        .map(|&i| (v[i] as f64 - v[i + 4] as f64).abs())
+        .filter(|&&i| i % w + NOISE_PAIR_GAP_PX < w)
+        .map(|&i| (v[i] as f64 - v[i + NOISE_PAIR_GAP_PX] as f64).abs())
         .collect();
-    1.4826 * median(&mut d) / std::f64::consts::SQRT_2
+    MAD_TO_SD * median(&mut d) / std::f64::consts::SQRT_2
 }
 
 /// The chroma cue of one photo's region of interest (see the module
@@ -113,7 +147,7 @@ pub struct ChromaCue {
 impl ChromaCue {
     /// Separation of rubber and board ratio in noise units.
     pub fn snr(&self) -> f64 {
-        (self.ratio_board - self.ratio_rubber) / self.ratio_noise.max(1e-12)
+        (self.ratio_board - self.ratio_rubber) / self.ratio_noise.max(MIN_RATIO_NOISE)
     }
 
     /// Is the cue strong enough to be used (`CHROMA_MIN_SNR`)?
@@ -166,19 +200,22 @@ pub fn chroma_cue(
             r_hi = r_hi.max(i / wu);
         }
     }
-    if c_lo >= c_hi || (r_hi as f64) <= top + 8.0 {
+    if c_lo >= c_hi || (r_hi as f64) <= top + MIN_BLOCK_HEIGHT_PX {
         return None;
     }
     let hgt = r_hi as f64 - top;
     let span = (c_hi - c_lo) as f64;
-    let (ra, rb) = ((top + 0.25 * hgt) as usize, (top + 0.75 * hgt) as usize);
+    let (ra, rb) = (
+        (top + INNER_FROM_FRAC * hgt) as usize,
+        (top + INNER_TO_FRAC * hgt) as usize,
+    );
     let (ca, cb) = (
-        (c_lo as f64 + 0.25 * span) as usize,
-        (c_hi as f64 - 0.25 * span) as usize,
+        (c_lo as f64 + INNER_FROM_FRAC * span) as usize,
+        (c_hi as f64 - INNER_FROM_FRAC * span) as usize,
     );
     let mut rubber_at = Vec::new();
-    for r in (ra..=rb.min(hu - 1)).step_by(2) {
-        for c in (ca..=cb.min(wu - 1)).step_by(2) {
+    for r in (ra..=rb.min(hu - 1)).step_by(RUBBER_SAMPLE_STEP) {
+        for c in (ca..=cb.min(wu - 1)).step_by(RUBBER_SAMPLE_STEP) {
             let i = r * wu + c;
             if region[i] {
                 rubber_at.push(i);
@@ -186,16 +223,16 @@ pub fn chroma_cue(
         }
     }
     let mut board_at = Vec::new();
-    let rb0 = ((top + 0.25 * hgt) as usize).min(hu);
-    for r in (rb0..hu).step_by(3) {
-        for c in (0..wu).step_by(3) {
+    let rb0 = ((top + INNER_FROM_FRAC * hgt) as usize).min(hu);
+    for r in (rb0..hu).step_by(BOARD_SAMPLE_STEP) {
+        for c in (0..wu).step_by(BOARD_SAMPLE_STEP) {
             let i = r * wu + c;
             if !region[i] {
                 board_at.push(i);
             }
         }
     }
-    if rubber_at.len() < 50 || board_at.len() < 50 {
+    if rubber_at.len() < MIN_SAMPLES || board_at.len() < MIN_SAMPLES {
         return None;
     }
     let mut rubber_rgb = [0.0; 3];
@@ -206,13 +243,13 @@ pub fn chroma_cue(
     let dirs: Vec<[f64; 3]> = board_at
         .iter()
         .map(|&i| px(i))
-        .filter(|c| norm(*c) > 0.02)
+        .filter(|c| norm(*c) > MIN_BOARD_PIXEL_NORM)
         .map(|c| {
             let n = norm(c);
             [c[0] / n, c[1] / n, c[2] / n]
         })
         .collect();
-    if dirs.len() < 50 {
+    if dirs.len() < MIN_SAMPLES {
         return None;
     }
     let mut board_dir = [0.0; 3];
@@ -249,7 +286,7 @@ pub fn chroma_cue(
             .as_raw()
             .iter()
             .zip(s.as_raw())
-            .map(|(&a, &b)| if b > 1e-3 { a / b } else { 0.0 })
+            .map(|(&a, &b)| if b > MIN_CHANNEL_SUM { a / b } else { 0.0 })
             .collect(),
     )
     .expect("size matches");
