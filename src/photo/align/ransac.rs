@@ -9,6 +9,20 @@
 use super::transform::Affine2;
 use crate::rng::Rng;
 
+/// Source spread (weighted sum of squared centred distances, units^2) below
+/// which all source points coincide and no similarity is defined.
+const MIN_SOURCE_SPREAD: f64 = 1e-12;
+/// Floor of the source spread in the collinearity test, against a zero scale.
+const MIN_SPREAD_SCALE: f64 = 1e-300;
+/// Determinant of the source scatter, relative to its squared trace, below
+/// which the source points count as collinear (no affine map).
+const MIN_RELATIVE_SCATTER_DET: f64 = 1e-9;
+/// Distance of the outlier-free sample probability from 0 or 1 below which
+/// the adaptive iteration count is not computed by logarithms.
+const PROBABILITY_EPS: f64 = 1e-12;
+/// Most rounds of inlier re-selection and least-squares refit.
+const MAX_REFIT_ROUNDS: usize = 5;
+
 /// Which transform family is estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -117,7 +131,7 @@ pub fn fit_similarity(src: &[[f64; 2]], dst: &[[f64; 2]], w: Option<&[f64]>) -> 
         sb += wk * (px * qy - py * qx);
         sp += wk * (px * px + py * py);
     }
-    if sp <= 1e-12 {
+    if sp <= MIN_SOURCE_SPREAD {
         return None;
     }
     let (a, b) = (sa / sp, sb / sp);
@@ -168,8 +182,8 @@ pub fn fit_affine(src: &[[f64; 2]], dst: &[[f64; 2]], w: Option<&[f64]>) -> Opti
         }
     }
     let det = sxx * syy - sxy * sxy;
-    let scale = (sxx + syy).max(1e-300);
-    if det <= 1e-9 * scale * scale {
+    let scale = (sxx + syy).max(MIN_SPREAD_SCALE);
+    if det <= MIN_RELATIVE_SCATTER_DET * scale * scale {
         return None;
     }
     // M = C S^{-1}, S = [[sxx, sxy], [sxy, syy]].
@@ -244,7 +258,7 @@ fn count_inliers(t: &Affine2, src: &[[f64; 2]], dst: &[[f64; 2]], thr2: f64) -> 
 /// with `m` the sample size (Fischler & Bolles 1981). The best hypothesis is
 /// then refitted by least squares on its inliers (Umeyama for the
 /// similarity), and inliers are re-selected and refitted until the set is
-/// stable (at most 5 rounds). `None` if no valid hypothesis was found.
+/// stable (at most `MAX_REFIT_ROUNDS` rounds). `None` if no valid hypothesis was found.
 pub fn ransac(src: &[[f64; 2]], dst: &[[f64; 2]], params: &RansacParams) -> Option<RansacFit> {
     let n = src.len();
     let m = params.model.sample_size();
@@ -286,9 +300,9 @@ pub fn ransac(src: &[[f64; 2]], dst: &[[f64; 2]], params: &RansacParams) -> Opti
             best = Some((c, t));
             let w = c as f64 / n as f64;
             let p_good = w.powi(m as i32);
-            needed = if p_good >= 1.0 - 1e-12 {
+            needed = if p_good >= 1.0 - PROBABILITY_EPS {
                 it
-            } else if p_good <= 1e-12 {
+            } else if p_good <= PROBABILITY_EPS {
                 params.max_iterations
             } else {
                 let k = (1.0 - params.confidence).ln() / (1.0 - p_good).ln();
@@ -298,7 +312,7 @@ pub fn ransac(src: &[[f64; 2]], dst: &[[f64; 2]], params: &RansacParams) -> Opti
     }
     let (_, mut t) = best?;
     let mut inl: Vec<bool> = Vec::new();
-    for _ in 0..5 {
+    for _ in 0..MAX_REFIT_ROUNDS {
         let new: Vec<bool> = src
             .iter()
             .zip(dst)
