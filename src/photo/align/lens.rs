@@ -33,6 +33,39 @@
 use super::transform::Affine2;
 use nalgebra::{Matrix5, Vector5};
 
+/// Most Newton steps of the undistortion `rho + k1 rho^3 = rho_d`
+/// (quadratic convergence reaches rounding in a few).
+const UNDISTORT_MAX_STEPS: usize = 30;
+/// Relative step of the undistortion's Newton iteration at which it stops:
+/// below the f64 rounding of `rho_d`.
+const UNDISTORT_REL_TOL: f64 = 1e-16;
+/// Floor of `rho_d` in the undistortion's stopping test, against a zero
+/// tolerance.
+const UNDISTORT_MIN_RADIUS: f64 = 1e-300;
+/// Fewest correspondences for the 5-parameter lens + similarity fit.
+const MIN_CORRESPONDENCES: usize = 8;
+/// Median of the norm of an isotropic 2-D Gaussian error in units of its
+/// per-axis sigma, `sqrt(2 ln 2)`.
+const MEDIAN_NORM_PER_SIGMA: f64 = 1.1774;
+/// Initial Levenberg-Marquardt damping (relative to the normal matrix's
+/// diagonal).
+const LM_INITIAL_LAMBDA: f64 = 1e-6;
+/// Most damping increases per Gauss-Newton iteration before it gives up.
+const LM_MAX_TRIES: usize = 12;
+/// Floor of the normal matrix's diagonal in the damping term.
+const LM_MIN_DIAGONAL: f64 = 1e-12;
+/// Floor of the damping after an accepted step.
+const LM_MIN_LAMBDA: f64 = 1e-12;
+/// Factor on the damping after a rejected step.
+const LM_LAMBDA_UP: f64 = 10.0;
+/// Factor on the damping after an accepted step.
+const LM_LAMBDA_DOWN: f64 = 0.1;
+/// Change of a Tukey weight below which the weights count as stable.
+const WEIGHT_CHANGE_TOL: f64 = 1e-9;
+/// Norm of the parameter step (normalised units) below which the fit has
+/// converged.
+const STEP_TOL: f64 = 1e-13;
+
 /// Whether the alignment estimates a lens distortion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -155,11 +188,11 @@ impl RadialLens {
             return p;
         }
         let mut ru = rd;
-        for _ in 0..30 {
+        for _ in 0..UNDISTORT_MAX_STEPS {
             let f = ru + self.k1 * ru * ru * ru - rd;
             let step = f / (1.0 + 3.0 * self.k1 * ru * ru);
             ru -= step;
-            if step.abs() <= 1e-16 * rd.max(1e-300) {
+            if step.abs() <= UNDISTORT_REL_TOL * rd.max(UNDISTORT_MIN_RADIUS) {
                 break;
             }
         }
@@ -235,10 +268,10 @@ fn residual_jacobian(th: &[f64; 5], x: [f64; 2], y: [f64; 2]) -> ([f64; 2], [[f6
     let rd = x[0].hypot(x[1]);
     let mut ru = rd;
     if k1 != 0.0 && rd > 0.0 {
-        for _ in 0..30 {
+        for _ in 0..UNDISTORT_MAX_STEPS {
             let step = (ru + k1 * ru * ru * ru - rd) / (1.0 + 3.0 * k1 * ru * ru);
             ru -= step;
-            if step.abs() <= 1e-16 * rd {
+            if step.abs() <= UNDISTORT_REL_TOL * rd {
                 break;
             }
         }
@@ -280,8 +313,8 @@ fn residual_jacobian(th: &[f64; 5], x: [f64; 2], y: [f64; 2]) -> ([f64; 2], [[f6
 /// similarity-only fit) and `k1 = 0`, for a lens of centre `centre_px` and
 /// radius `radius_px`. Robust: Tukey biweights on the residual norm with the
 /// scale re-estimated each iteration from the median residual (for isotropic
-/// Gaussian 2-D errors the median norm is 1.1774 sigma). `None` when there
-/// are fewer than 8 correspondences or the normal equations are singular.
+/// Gaussian 2-D errors the median norm is [`MEDIAN_NORM_PER_SIGMA`] sigma). `None` when there
+/// are fewer than [`MIN_CORRESPONDENCES`] correspondences or the normal equations are singular.
 pub fn fit_radial(
     pairs: &[([f64; 2], [f64; 2])],
     initial: &Affine2,
@@ -289,7 +322,7 @@ pub fn fit_radial(
     radius_px: f64,
     params: &LensParams,
 ) -> Option<LensFit> {
-    if pairs.len() < 8 || radius_px.is_nan() || radius_px <= 0.0 {
+    if pairs.len() < MIN_CORRESPONDENCES || radius_px.is_nan() || radius_px <= 0.0 {
         return None;
     }
     let c = centre_px;
@@ -317,7 +350,7 @@ pub fn fit_radial(
     let weights = |res: &[f64]| -> Vec<f64> {
         let mut s: Vec<f64> = res.to_vec();
         s.sort_by(f64::total_cmp);
-        let sigma = (s[s.len() / 2] / 1.1774).max(min_scale);
+        let sigma = (s[s.len() / 2] / MEDIAN_NORM_PER_SIGMA).max(min_scale);
         let lim = params.tukey_c * sigma;
         res.iter()
             .map(|&e| {
@@ -348,19 +381,19 @@ pub fn fit_radial(
         }
         (n, g, cost)
     };
-    let mut lambda = 1e-6;
+    let mut lambda = LM_INITIAL_LAMBDA;
     let mut w = weights(&norms(&th));
     for _ in 0..params.iterations {
         let (n, g, cost) = normal(&th, &w);
         let mut accepted = false;
         let mut step_size = 0.0;
-        for _ in 0..12 {
+        for _ in 0..LM_MAX_TRIES {
             let mut nd = n;
             for k in 0..5 {
-                nd[(k, k)] += lambda * n[(k, k)].max(1e-12);
+                nd[(k, k)] += lambda * n[(k, k)].max(LM_MIN_DIAGONAL);
             }
             let Some(ch) = nd.cholesky() else {
-                lambda *= 10.0;
+                lambda *= LM_LAMBDA_UP;
                 continue;
             };
             let d = ch.solve(&(-g));
@@ -374,17 +407,20 @@ pub fn fit_radial(
             let (_, _, tc) = normal(&trial, &w);
             if tc <= cost {
                 th = trial;
-                lambda = (lambda * 0.1).max(1e-12);
+                lambda = (lambda * LM_LAMBDA_DOWN).max(LM_MIN_LAMBDA);
                 accepted = true;
                 step_size = d.norm();
                 break;
             }
-            lambda *= 10.0;
+            lambda *= LM_LAMBDA_UP;
         }
         let new_w = weights(&norms(&th));
-        let w_changed = new_w.iter().zip(&w).any(|(a, b)| (a - b).abs() > 1e-9);
+        let w_changed = new_w
+            .iter()
+            .zip(&w)
+            .any(|(a, b)| (a - b).abs() > WEIGHT_CHANGE_TOL);
         w = new_w;
-        if !accepted || (step_size < 1e-13 && !w_changed) {
+        if !accepted || (step_size < STEP_TOL && !w_changed) {
             break;
         }
     }
