@@ -23,6 +23,26 @@ use super::transform::{from_level, to_level, Affine2};
 use super::warp::sample_bicubic;
 use image::GrayImage;
 
+/// Pivot below which the 4x4 normal matrix counts as singular.
+const MIN_PIVOT: f64 = 1e-12;
+/// Norm of a Gauss-Newton shift update (px of the level) below which a
+/// patch has converged.
+const SHIFT_TOL_PX: f64 = 1e-4;
+/// Floor of the cross-correlation's denominator, against a flat patch.
+const MIN_NCC_DENOMINATOR: f64 = 1e-12;
+/// Most rounds of residual-based rejection and refit.
+const MAX_REJECTION_ROUNDS: usize = 4;
+/// Median absolute deviation to standard deviation of a normal law.
+const MAD_TO_SD: f64 = 1.4826;
+/// Floor of the rejection limit, px: residuals below it are always kept
+/// (noise-free data would otherwise reject good points).
+const MIN_REJECTION_LIMIT_PX: f64 = 0.1;
+/// Correspondences beyond the minimal sample that the robust fit must keep.
+const MIN_KEPT_EXTRA: usize = 2;
+/// Converged patches beyond the minimal sample that a level needs for its
+/// fit.
+const MIN_CONVERGED_EXTRA: usize = 4;
+
 /// Refinement settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RefineParams {
@@ -42,7 +62,8 @@ pub struct RefineParams {
     pub max_points: usize,
     /// Most points refined on the coarse level.
     pub max_points_coarse: usize,
-    /// Outlier rejection: residual above `k` x 1.4826 x MAD (and above 0.1 px).
+    /// Outlier rejection: residual above the median + `k` x 1.4826 x MAD
+    /// (and above `MIN_REJECTION_LIMIT_PX`).
     pub outlier_k: f64,
 }
 
@@ -85,7 +106,7 @@ pub struct Refined {
 fn solve4(mut n: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
     for k in 0..4 {
         let p = (k..4).max_by(|&i, &j| n[i][k].abs().total_cmp(&n[j][k].abs()))?;
-        if n[p][k].abs() < 1e-12 {
+        if n[p][k].abs() < MIN_PIVOT {
             return None;
         }
         n.swap(k, p);
@@ -189,7 +210,7 @@ fn refine_patch(
         if d[0].hypot(d[1]) > p.max_shift {
             return None;
         }
-        if x[0].hypot(x[1]) < 1e-4 {
+        if x[0].hypot(x[1]) < SHIFT_TOL_PX {
             break;
         }
     }
@@ -208,7 +229,7 @@ fn refine_patch(
         sxy += (tv - mean_t) * (wv - mean_w);
         syy += (wv - mean_w).powi(2);
     }
-    let ncc = sxy / (var_t * n * syy).sqrt().max(1e-12);
+    let ncc = sxy / (var_t * n * syy).sqrt().max(MIN_NCC_DENOMINATOR);
     if ncc < p.min_ncc {
         return None;
     }
@@ -222,7 +243,7 @@ fn robust_fit(
     k: f64,
 ) -> Option<(Affine2, Vec<usize>, f64)> {
     let mut keep: Vec<usize> = (0..pairs.len()).collect();
-    for _ in 0..4 {
+    for _ in 0..MAX_REJECTION_ROUNDS {
         let src: Vec<[f64; 2]> = keep.iter().map(|&i| pairs[i].0).collect();
         let dst: Vec<[f64; 2]> = keep.iter().map(|&i| pairs[i].1).collect();
         let t = fit(model, &src, &dst, None)?;
@@ -239,9 +260,9 @@ fn robust_fit(
         let mut dev: Vec<f64> = kr.iter().map(|v| (v - med).abs()).collect();
         dev.sort_by(f64::total_cmp);
         let mad = dev[dev.len() / 2];
-        let lim = (med + k * 1.4826 * mad).max(0.1);
+        let lim = (med + k * MAD_TO_SD * mad).max(MIN_REJECTION_LIMIT_PX);
         let new: Vec<usize> = (0..pairs.len()).filter(|&i| res[i] <= lim).collect();
-        if new.len() < model.sample_size() + 2 {
+        if new.len() < model.sample_size() + MIN_KEPT_EXTRA {
             return None;
         }
         if new == keep {
@@ -304,7 +325,7 @@ pub fn refine(
                 pairs.push((from_level([c[0] as f64, c[1] as f64], f), from_level(q, f)));
             }
         }
-        if pairs.len() < model.sample_size() + 4 {
+        if pairs.len() < model.sample_size() + MIN_CONVERGED_EXTRA {
             return last;
         }
         let (nt, keep, rms) = robust_fit(model, &pairs, params.outlier_k)?;
