@@ -36,6 +36,36 @@ pub type Descriptor = [u64; 4];
 /// Patch radius of the orientation and the BRIEF tests (ORB: 31x31 patch).
 pub const PATCH_RADIUS: i32 = 15;
 
+/// Radius of the integer Gaussian kernel, in standard deviations.
+const BLUR_RADIUS_SIGMAS: f32 = 3.0;
+/// Bits of the integer Gaussian kernel's fixed point (weights sum to 2^12).
+const KERNEL_SHIFT: u32 = 12;
+/// Sum of the integer Gaussian kernel's weights.
+const KERNEL_ONE: u32 = 1 << KERNEL_SHIFT;
+/// Rounding offset of the fixed-point convolution (half of `KERNEL_ONE`).
+const KERNEL_HALF: u32 = KERNEL_ONE / 2;
+/// Half-size of the block over which the Harris matrix is summed, px
+/// (7x7 block).
+const HARRIS_HALF_WINDOW: i64 = 3;
+/// Seed of the fixed BRIEF test pattern.
+const BRIEF_PATTERN_SEED: u64 = 0x000b_b21e_f256;
+/// Standard deviation of the BRIEF test points, px: BRIEF's sampling G II,
+/// `S / 5` for the 31 px patch.
+const BRIEF_SIGMA_PX: f64 = 31.0 / 5.0;
+/// Floor of the uniform deviate of the Box-Muller transform (keeps its
+/// logarithm finite).
+const MIN_UNIFORM: f64 = 1e-12;
+/// Factor on the FAST threshold when a level has too few corners; tuned on
+/// the standard benchmark set.
+const FAST_THRESHOLD_DECAY: f32 = 0.6;
+/// Margin between the BRIEF patch and the level's border, px.
+const BORDER_MARGIN_PX: u32 = 2;
+/// Smallest level interior (inside the borders), px, that is still searched.
+const MIN_LEVEL_INTERIOR_PX: u32 = 8;
+/// FAST corners kept per keypoint of the level's budget, for the ranking by
+/// the Harris measure.
+const FAST_CANDIDATES_PER_KEYPOINT: usize = 2;
+
 /// ORB detector settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrbParams {
@@ -154,17 +184,17 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
     if sigma <= 0.0 {
         return img.clone();
     }
-    let r = (3.0 * sigma).ceil() as i32;
+    let r = (BLUR_RADIUS_SIGMAS * sigma).ceil() as i32;
     let raw: Vec<f64> = (-r..=r)
         .map(|x| (-(x * x) as f64 / (2.0 * (sigma as f64).powi(2))).exp())
         .collect();
     let sum: f64 = raw.iter().sum();
     let mut k: Vec<u32> = raw
         .iter()
-        .map(|v| (v / sum * 4096.0).round() as u32)
+        .map(|v| (v / sum * KERNEL_ONE as f64).round() as u32)
         .collect();
     let ks: u32 = k.iter().sum();
-    k[r as usize] = (k[r as usize] + 4096).saturating_sub(ks);
+    k[r as usize] = (k[r as usize] + KERNEL_ONE).saturating_sub(ks);
     let (w, h) = (img.width() as usize, img.height() as usize);
     let src = img.as_raw();
     let mut tmp = vec![0u8; w * h];
@@ -172,7 +202,7 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
         let row = &src[y * w..(y + 1) * w];
         let out = &mut tmp[y * w..(y + 1) * w];
         for (x, o) in out.iter_mut().enumerate() {
-            let mut acc = 2048u32;
+            let mut acc = KERNEL_HALF;
             if x as i32 >= r && (x as i32) + r < w as i32 {
                 let base = x - r as usize;
                 for (i, kv) in k.iter().enumerate() {
@@ -184,13 +214,13 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
                     acc += kv * row[xx] as u32;
                 }
             }
-            *o = (acc >> 12).min(255) as u8;
+            *o = (acc >> KERNEL_SHIFT).min(255) as u8;
         }
     }
     let mut out = vec![0u8; w * h];
     let mut acc = vec![0u32; w];
     for y in 0..h {
-        acc.iter_mut().for_each(|a| *a = 2048);
+        acc.iter_mut().for_each(|a| *a = KERNEL_HALF);
         for (i, kv) in k.iter().enumerate() {
             let yy = (y as i32 + i as i32 - r).clamp(0, h as i32 - 1) as usize;
             let row = &tmp[yy * w..(yy + 1) * w];
@@ -199,7 +229,7 @@ pub fn gaussian_blur(img: &GrayImage, sigma: f32) -> GrayImage {
             }
         }
         for (o, a) in out[y * w..(y + 1) * w].iter_mut().zip(&acc) {
-            *o = (a >> 12).min(255) as u8;
+            *o = (a >> KERNEL_SHIFT).min(255) as u8;
         }
     }
     GrayImage::from_raw(w as u32, h as u32, out).expect("buffer size")
@@ -212,8 +242,8 @@ fn harris(img: &GrayImage, x: u32, y: u32, k: f32) -> f32 {
     let p = img.as_raw();
     let (cx, cy) = (x as i64, y as i64);
     let (mut a, mut b, mut c) = (0f32, 0f32, 0f32);
-    for yy in cy - 3..=cy + 3 {
-        for xx in cx - 3..=cx + 3 {
+    for yy in cy - HARRIS_HALF_WINDOW..=cy + HARRIS_HALF_WINDOW {
+        for xx in cx - HARRIS_HALF_WINDOW..=cx + HARRIS_HALF_WINDOW {
             let at = |dx: i64, dy: i64| p[((yy + dy) as usize) * w + (xx + dx) as usize] as f32;
             let ix = (at(1, -1) + 2.0 * at(1, 0) + at(1, 1))
                 - (at(-1, -1) + 2.0 * at(-1, 0) + at(-1, 1));
@@ -281,11 +311,11 @@ fn centroid_angle(img: &GrayImage, x: u32, y: u32) -> f64 {
 fn pattern() -> &'static [[f32; 4]; 256] {
     static P: OnceLock<[[f32; 4]; 256]> = OnceLock::new();
     P.get_or_init(|| {
-        let mut rng = Rng::from_state(0x000b_b21e_f256);
-        let sigma = 31.0 / 5.0;
+        let mut rng = Rng::from_state(BRIEF_PATTERN_SEED);
+        let sigma = BRIEF_SIGMA_PX;
         let lim = (PATCH_RADIUS - 1) as f64;
         let mut point = || loop {
-            let u1 = rng.uniform().max(1e-12);
+            let u1 = rng.uniform().max(MIN_UNIFORM);
             let u2 = rng.uniform();
             let r = (-2.0 * u1.ln()).sqrt() * sigma;
             let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
@@ -372,7 +402,7 @@ fn fast_nms(
         if kept.len() >= want || t <= min_threshold {
             return kept;
         }
-        t = ((t as f32 * 0.6) as u8).max(min_threshold);
+        t = ((t as f32 * FAST_THRESHOLD_DECAY) as u8).max(min_threshold);
     }
 }
 
@@ -385,7 +415,7 @@ pub fn detect(
     allow: &dyn Fn([f64; 2]) -> bool,
 ) -> (Vec<Keypoint>, Vec<Descriptor>) {
     let (w0, h0) = img.dimensions();
-    let border = PATCH_RADIUS as u32 + 2;
+    let border = PATCH_RADIUS as u32 + BORDER_MARGIN_PX;
     let nl = params.n_levels.max(1);
     let f = 1.0 / params.scale_factor;
     // ORB's per-level budget: geometric in the level's linear size.
@@ -398,7 +428,7 @@ pub fn detect(
             (w0 as f64 / s).round() as u32,
             (h0 as f64 / s).round() as u32,
         );
-        if w <= 2 * border + 8 || h <= 2 * border + 8 {
+        if w <= 2 * border + MIN_LEVEL_INTERIOR_PX || h <= 2 * border + MIN_LEVEL_INTERIOR_PX {
             break;
         }
         let level = if l == 0 {
@@ -413,7 +443,7 @@ pub fn detect(
             &level,
             params.fast_threshold,
             params.min_fast_threshold,
-            2 * budget,
+            FAST_CANDIDATES_PER_KEYPOINT * budget,
             border,
         );
         let mut ranked: Vec<(f32, u32, u32)> = corners
