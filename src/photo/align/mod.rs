@@ -54,6 +54,23 @@ pub use warp::{to_gray, transform_points, warp_rgb};
 
 use image::{GrayImage, Rgb, RgbImage};
 
+/// Smallest photo side that is aligned, px (and the floor of the working
+/// size and of the debug image's width).
+const MIN_PHOTO_SIDE_PX: u32 = 64;
+/// Largest ratio of the two axis scales of an affine transform: beyond it
+/// the transform is degenerate (the photos are of one planar scene from
+/// nearly the same view).
+const MAX_ANISOTROPY: f64 = 1.5;
+/// Smallest spread (standard deviation) of the inlier positions as a
+/// fraction of the photo's diagonal: below it the support is clustered.
+const MIN_SUPPORT_SPREAD_FRAC: f64 = 0.03;
+/// Radius of the keypoint circles of the debug image, px.
+const KEYPOINT_CIRCLE_PX: i32 = 3;
+/// Radius of the matched-keypoint circles of the debug image, px.
+const MATCH_CIRCLE_PX: i32 = 4;
+/// Most inlier lines drawn in the debug image (readability).
+const MAX_INLIER_LINES: usize = 150;
+
 /// Which implementation aligns the pair.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -290,7 +307,9 @@ pub enum AlignError {
 
 /// Working-image downsampling factor for a photo.
 pub fn work_factor(w: u32, h: u32, work_max_dim: u32) -> u32 {
-    w.max(h).div_ceil(work_max_dim.max(64)).max(1)
+    w.max(h)
+        .div_ceil(work_max_dim.max(MIN_PHOTO_SIDE_PX))
+        .max(1)
 }
 
 /// Align two grey photos of the same scene: find the before -> after pixel
@@ -315,7 +334,7 @@ pub fn align_steps(
 ) -> Result<Alignment, AlignError> {
     for img in [before, after] {
         let (w, h) = img.dimensions();
-        if w < 64 || h < 64 {
+        if w < MIN_PHOTO_SIDE_PX || h < MIN_PHOTO_SIDE_PX {
             return Err(AlignError::TooSmall {
                 width: w,
                 height: h,
@@ -351,7 +370,7 @@ pub(crate) fn check_transform(
         let [[a, b, _], [c, d, _]] = t.m;
         let s1 = (a * a + c * c).sqrt();
         let s2 = (b * b + d * d).sqrt();
-        if s1 / s2 > 1.5 || s2 / s1 > 1.5 {
+        if s1 / s2 > MAX_ANISOTROPY || s2 / s1 > MAX_ANISOTROPY {
             return Err(AlignError::Degenerate {
                 inliers: n,
                 reason: format!("anisotropic scales {s1:.3} and {s2:.3}"),
@@ -369,7 +388,7 @@ pub(crate) fn check_transform(
         .sum::<f64>()
         / n as f64;
     let diag = ((size.0 as f64).powi(2) + (size.1 as f64).powi(2)).sqrt();
-    if var.sqrt() < 0.03 * diag {
+    if var.sqrt() < MIN_SUPPORT_SPREAD_FRAC * diag {
         return Err(AlignError::Degenerate {
             inliers: n,
             reason: format!(
@@ -616,7 +635,8 @@ pub fn rms_difference(a: &Affine2, b: &Affine2, pts: &[[f64; 2]]) -> f64 {
 /// Debug image like Fig. 10: before and after side by side (grey,
 /// downsampled so the pair is at most `max_width` px wide), all keypoints as
 /// grey circles, matched keypoints as blue circles and the RANSAC inlier
-/// matches as orange lines (at most ~150 of them, evenly picked).
+/// matches as orange lines (at most ~[`MAX_INLIER_LINES`] of them, evenly
+/// picked).
 pub fn match_image(
     before: &GrayImage,
     after: &GrayImage,
@@ -625,7 +645,7 @@ pub fn match_image(
 ) -> RgbImage {
     use imageproc::drawing::{draw_hollow_circle_mut, draw_line_segment_mut};
     let total = before.width() + after.width();
-    let f = total.div_ceil(max_width.max(64)).max(1);
+    let f = total.div_ceil(max_width.max(MIN_PHOTO_SIDE_PX)).max(1);
     let (b, a) = (
         warp::downsample_box(before, f),
         warp::downsample_box(after, f),
@@ -649,21 +669,20 @@ pub fn match_image(
     let orange = Rgb([255, 140, 0]);
     for p in &al.debug.before_kp {
         let (x, y) = to(*p, 0.0);
-        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 3, grey);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), KEYPOINT_CIRCLE_PX, grey);
     }
     for p in &al.debug.after_kp {
         let (x, y) = to(*p, off);
-        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 3, grey);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), KEYPOINT_CIRCLE_PX, grey);
     }
     for [i, j] in &al.debug.matches {
         let (x, y) = to(al.debug.before_kp[*i], 0.0);
-        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 4, blue);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), MATCH_CIRCLE_PX, blue);
         let (x, y) = to(al.debug.after_kp[*j], off);
-        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), 4, blue);
+        draw_hollow_circle_mut(&mut img, (x as i32, y as i32), MATCH_CIRCLE_PX, blue);
     }
-    // At most ~150 inlier lines, evenly picked, so the figure stays readable.
     let n_inl = al.debug.inlier.iter().filter(|&&f| f).count();
-    let every = n_inl.div_ceil(150).max(1);
+    let every = n_inl.div_ceil(MAX_INLIER_LINES).max(1);
     let mut k = 0usize;
     for ([i, j], &inl) in al.debug.matches.iter().zip(&al.debug.inlier) {
         if inl {
