@@ -58,9 +58,11 @@ const MIN_UNIFORM: f64 = 1e-12;
 /// Factor on the FAST threshold when a level has too few corners; tuned on
 /// the standard benchmark set.
 const FAST_THRESHOLD_DECAY: f32 = 0.6;
-/// Margin between the BRIEF patch and the level's border, px.
+/// Margin between the BRIEF patch and the level's border, px (room for the
+/// rounding of the rotated test points).
 const BORDER_MARGIN_PX: u32 = 2;
-/// Smallest level interior (inside the borders), px, that is still searched.
+/// Smallest level interior (inside the borders), px, that is still searched
+/// (a smaller level holds hardly a corner).
 const MIN_LEVEL_INTERIOR_PX: u32 = 8;
 /// FAST corners kept per keypoint of the level's budget, for the ranking by
 /// the Harris measure.
