@@ -29,6 +29,7 @@
 //!   length; texture and noise both count). A neutral (grey) board therefore
 //!   switches the cue off and the chain stays with the luma.
 
+use super::MAD_TO_SD;
 use super::{gaussian, GrayF32};
 use image::RgbImage;
 
@@ -44,8 +45,6 @@ const MIN_ORTHOGONAL_NORM: f64 = 1e-4;
 /// Distance of the pixel pairs of the noise estimate, px: beyond the
 /// smoothing's correlation length.
 const NOISE_PAIR_GAP_PX: usize = 4;
-/// Median absolute deviation to standard deviation of a normal law.
-const MAD_TO_SD: f64 = 1.4826;
 /// Floor of the ratio noise in the separation, against division by zero.
 const MIN_RATIO_NOISE: f64 = 1e-12;
 /// Fewest block rows below the top, px, for the samples to be taken.

@@ -39,6 +39,10 @@ mod sobel;
 #[doc(hidden)]
 pub mod testscene;
 
+/// Median absolute deviation to standard deviation of a normal law
+/// (1 / Φ⁻¹(3/4)): the robust noise scale of every step of the chain.
+pub(crate) const MAD_TO_SD: f64 = 1.4826;
+
 pub use background::remove_background;
 pub use chroma::{chroma_axis, chroma_cue, ChromaCue, CHROMA_MIN_SNR};
 pub use equalize::equalize;

@@ -398,7 +398,8 @@ fn robust_line(mut pts: Vec<[f64; 2]>, r0: f64) -> Option<(f64, f64, Vec<[f64; 2
             .map(|q| (q[0] - a - b * (q[1] - r0)).abs())
             .collect();
         res.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
-        let lim = (WALL_OUTLIER_SIGMAS * 1.4826 * res[res.len() / 2]).max(WALL_OUTLIER_MIN_PX);
+        let lim =
+            (WALL_OUTLIER_SIGMAS * super::MAD_TO_SD * res[res.len() / 2]).max(WALL_OUTLIER_MIN_PX);
         let kept: Vec<[f64; 2]> = pts
             .iter()
             .copied()

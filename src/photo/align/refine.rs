@@ -21,6 +21,7 @@
 use super::ransac::{fit, Model};
 use super::transform::{from_level, to_level, Affine2};
 use super::warp::sample_bicubic;
+use crate::photo::MAD_TO_SD;
 use image::GrayImage;
 
 /// Pivot below which the 4x4 normal matrix counts as singular.
@@ -32,8 +33,6 @@ const SHIFT_TOL_PX: f64 = 1e-4;
 const MIN_NCC_DENOMINATOR: f64 = 1e-12;
 /// Most rounds of residual-based rejection and refit.
 const MAX_REJECTION_ROUNDS: usize = 4;
-/// Median absolute deviation to standard deviation of a normal law.
-const MAD_TO_SD: f64 = 1.4826;
 /// Floor of the rejection limit, px: residuals below it are always kept
 /// (noise-free data would otherwise reject good points).
 const MIN_REJECTION_LIMIT_PX: f64 = 0.1;

@@ -250,7 +250,7 @@ fn smooth_offsets(d2: &[f64], offset_smoothing: f64, max_smoothing: f64) -> Vec<
             .collect();
         if r2.len() >= MIN_NOISE_SAMPLES {
             r2.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            let sd = 1.4826 * r2[r2.len() / 2] / 1.5f64.sqrt();
+            let sd = crate::photo::MAD_TO_SD * r2[r2.len() / 2] / 1.5f64.sqrt();
             let want = (sd / OFFSET_NOISE_TARGET_PX).powi(2) / (2.0 * std::f64::consts::PI.sqrt());
             sig = want.clamp(sig, max_smoothing);
         }

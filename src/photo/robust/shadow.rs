@@ -47,7 +47,7 @@ pub(super) fn pull_bottom_out_of_shadow(
         let rr = inside[inside.len() / 2];
         let mut dev: Vec<f64> = inside.iter().map(|v| (v - rr).abs()).collect();
         dev.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
-        let sigma = 1.4826 * dev[dev.len() / 2];
+        let sigma = crate::photo::MAD_TO_SD * dev[dev.len() / 2];
         let lo_end = (b + 60).min(h as i64 - 1);
         let bb = (b..=lo_end)
             .map(|r| prof(r, c))
