@@ -36,6 +36,58 @@ pub struct Args {
     /// Skip the 1026-element mesh.
     #[arg(long)]
     pub quick: bool,
+    /// Print where the time of the five-step run goes: units of work
+    /// counted by the solver times their cost timed one by one.
+    #[arg(long)]
+    pub profile: bool,
+    /// Runs of each whole-process timing (the median is printed).
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+}
+
+/// Median and minimum wall time (s) of `repeat` runs of this executable
+/// with `args`, each a whole process as a user runs it.
+fn process_wall(args: &[String], repeat: usize) -> Result<(f64, f64)> {
+    let exe = std::env::current_exe().map_err(|e| {
+        Error::stage(
+            "bench fe",
+            format!("cannot locate the treadwear executable: {e}"),
+        )
+    })?;
+    let mut walls = Vec::new();
+    for _ in 0..repeat.max(1) {
+        let t = std::time::Instant::now();
+        let out = std::process::Command::new(&exe)
+            .args(args)
+            .output()
+            .map_err(|e| Error::stage("bench fe", format!("cannot run {}: {e}", exe.display())))?;
+        walls.push(t.elapsed().as_secs_f64());
+        if !out.status.success() {
+            return Err(Error::stage(
+                "bench fe",
+                format!(
+                    "`treadwear {}` failed: {}",
+                    args.join(" "),
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ),
+            ));
+        }
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok((walls[walls.len() / 2], walls[0]))
+}
+
+/// Wall time per call (s) of `f`, called until `min_s` has passed (at least
+/// `min_calls` times).
+fn unit_cost(min_calls: usize, min_s: f64, mut f: impl FnMut()) -> f64 {
+    f();
+    let t = std::time::Instant::now();
+    let mut n = 0;
+    while n < min_calls || t.elapsed().as_secs_f64() < min_s {
+        f();
+        n += 1;
+    }
+    t.elapsed().as_secs_f64() / n as f64
 }
 
 /// A structured mesh of the pre-conditioned block outline with `nx` x `ny` elements.
@@ -72,6 +124,9 @@ pub struct RunFigures {
     /// At the last increment: share of the `bottom` set's reference nodal
     /// area whose nodes carry normal force.
     pub bottom_contact: f64,
+    /// Newton iterations (failed attempts included) per converged increment
+    /// in the three sliding steps.
+    pub sliding_newton_per_increment: f64,
 }
 
 /// Width of the end bands of [`RunFigures::leading_end_force_n`] (mm).
@@ -134,6 +189,12 @@ pub fn five_steps(mesh: &QuadMesh, p: f64, v: f64, mu_sp: f64, mu_alu: f64) -> R
         } else {
             0.0
         },
+        sliding_newton_per_increment: {
+            let sliding = &sim.steps[sim.steps.len().min(2)..];
+            let n: usize = sliding.iter().map(|s| s.newton_iterations).sum();
+            let i: usize = sliding.iter().map(|s| s.increments).sum();
+            n as f64 / i.max(1) as f64
+        },
         completed: sim.failure.is_none(),
         wall_s,
         increments: sim.steps.iter().map(|s| s.increments).sum(),
@@ -183,13 +244,24 @@ pub fn run(args: &Args) -> Result<()> {
         ));
     }
     let ccx = !args.no_ccx && crate::pipeline::simulate::ccx_available();
+    let scratch = std::env::temp_dir().join(format!("treadwear-bench-fe-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).map_err(|e| Error::io(&scratch, e))?;
     println!(
-        "{:<24} {:>5} | {:>9} {:>6} {:>7} {:>8} | {:>10} {:>7} | {:>9} {:>8}",
+        "five steps at p = 1.2 MPa, v = 100 mm/s: `process s` is `treadwear simulate --mesh M.inp --no-frames` as a whole process (median of {}),",
+        args.repeat.max(1)
+    );
+    println!(
+        "`solve s` the solver's run alone; compression: frictionless, long-term Yeoh, solver set-up included, against CalculiX's whole process"
+    );
+    println!(
+        "{:<24} {:>5} | {:>9} {:>8} {:>6} {:>7} {:>7} {:>8} | {:>10} {:>7} | {:>9} {:>8}",
         "mesh",
         "elem",
-        "5-step s",
+        "process s",
+        "solve s",
         "incr",
         "Newton",
+        "N/incr",
         "F_T/F_N",
         "compr. s",
         "Newton",
@@ -198,7 +270,27 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let mu12 = mu_at(1.2, 100.0)?;
     let mut direction_rows = Vec::new();
-    for (name, mesh, flat) in &meshes {
+    for (i, (name, mesh, flat)) in meshes.iter().enumerate() {
+        let inp = scratch.join(format!("mesh{i}.inp"));
+        std::fs::write(&inp, crate::mesh::write_inp(mesh)).map_err(|e| Error::io(&inp, e))?;
+        let mut cmd: Vec<String> = vec![
+            "simulate".into(),
+            "--mesh".into(),
+            inp.display().to_string(),
+            "--pressure".into(),
+            "1.2".into(),
+            "--velocity".into(),
+            "100".into(),
+            "--mu".into(),
+            format!("{mu12}"),
+            "--no-frames".into(),
+            "--out".into(),
+            scratch.join(format!("out{i}")).display().to_string(),
+        ];
+        if campaign.is_some() {
+            cmd.extend(["--campaign".into(), args.campaign.display().to_string()]);
+        }
+        let (process_s, _) = process_wall(&cmd, args.repeat)?;
         let r = five_steps(mesh, 1.2, 100.0, mu12, mu_alu)?;
         direction_rows.push((
             name.clone(),
@@ -210,7 +302,9 @@ pub fn run(args: &Args) -> Result<()> {
         ));
         // Frictionless compression at p = 1.2 (long-term Yeoh) on the flat-bottom
         // mesh of the same layout, where the CalculiX rigid-plate deck applies.
-        let (csim, cwall) = crate::pipeline::simulate::fe_compression(flat, &Yeoh::paper(), 1.2)?;
+        let t = std::time::Instant::now();
+        let (csim, _) = crate::pipeline::simulate::fe_compression(flat, &Yeoh::paper(), 1.2)?;
+        let cwall = t.elapsed().as_secs_f64();
         let cnewton: usize = csim.steps.iter().map(|s| s.newton_iterations).sum();
         let (ccx_s, speed) = if ccx {
             let work = std::env::temp_dir().join(format!(
@@ -233,12 +327,14 @@ pub fn run(args: &Args) -> Result<()> {
             ("-".into(), "-".into())
         };
         println!(
-            "{:<24} {:>5} | {:>9.3} {:>6} {:>7} {:>8} | {:>10.4} {:>7} | {:>9} {:>8}",
+            "{:<24} {:>5} | {:>9.3} {:>8.3} {:>6} {:>7} {:>7.2} {:>8} | {:>10.4} {:>7} | {:>9} {:>8}",
             name,
             mesh.elements.len(),
+            process_s,
             r.wall_s,
             r.increments,
             r.newton,
+            r.sliding_newton_per_increment,
             if r.completed {
                 format!("{:.2}%", 100.0 * r.steady_error)
             } else {
@@ -321,6 +417,10 @@ pub fn run(args: &Args) -> Result<()> {
         }
         println!("grid: {ok}/20 conditions complete with steady sliding within 1 %");
     }
+    if args.profile {
+        profile(&meshes[1].1, mu12, mu_alu)?;
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
     match crate::bench::peak_memory_mib() {
         Some(m) => println!("peak memory: {m:.1} MiB"),
         None => println!("peak memory: unknown"),
@@ -331,5 +431,135 @@ pub fn run(args: &Args) -> Result<()> {
             format!("{} is not a valid campaign", args.campaign.display()),
         ));
     }
+    Ok(())
+}
+
+/// `--profile`: the five-step run on `mesh`, its units of work (counted by
+/// the solver) and the cost of each unit (timed one by one at the final
+/// state of the run), and what is left (Newton bookkeeping, records).
+fn profile(mesh: &QuadMesh, mu_sp: f64, mu_alu: f64) -> Result<()> {
+    use crate::fe::{Params, Solver};
+    let mat = Viscoelastic::paper();
+    let model = Model::block(mesh, &mat)?;
+    let rig = crate::config::Rig {
+        mu_aluminium: mu_alu,
+        ..crate::config::defaults::RIG
+    };
+    let mut program = crate::config::defaults::program(&rig, 1.2, 100.0, mu_sp);
+    program.area_mm = model.top_length();
+    let steps = program.steps();
+    let t = std::time::Instant::now();
+    let solver = Solver::new(
+        &model,
+        Params {
+            keep_frames: false,
+            ..Params::default()
+        },
+    )?;
+    let setup_s = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let sim = solver.run(&steps, solver.initial_state(), &mut |_, _| {});
+    let run_s = t.elapsed().as_secs_f64();
+    if let Some(e) = &sim.failure {
+        return Err(e.clone().into());
+    }
+    let c = sim.counts;
+    let last = steps.last().expect("five steps");
+    let dt = sim.history.increments.last().map_or(1e-3, |i| i.dt_s);
+    let mut k = solver.kernels(&sim.state, last, dt);
+    if !k.assemble() {
+        return Err(Error::stage(
+            "bench fe --profile",
+            "the final state has an inverted element",
+        ));
+    }
+    let t_asm = unit_cost(20, 0.2, || {
+        k.assemble();
+    });
+    let t_contact = unit_cost(200, 0.05, || k.contact());
+    k.assemble();
+    let t_lu = unit_cost(50, 0.2, || {
+        k.factor_solve(false);
+    });
+    let t_pivot = unit_cost(10, 0.2, || {
+        k.factor_solve(true);
+    });
+    let agreement = k.solver_agreement();
+    let rows = [
+        (
+            "assembly: elements + material (4 GP)",
+            c.assemblies,
+            t_asm - t_contact,
+        ),
+        ("assembly: contact", c.assemblies, t_contact),
+        (
+            "LU factorisation + solve (static pivots)",
+            c.factorizations,
+            t_lu,
+        ),
+    ];
+    println!(
+        "\nprofile of the five-step run on {} elements ({} equations), p = 1.2, v = 100: solver set-up {:.1} ms, run {:.1} ms",
+        mesh.elements.len(),
+        k.n_equations(),
+        1e3 * setup_s,
+        1e3 * run_s
+    );
+    println!(
+        "  {} increments, {} Newton iterations ({} in {} failed attempts retried with a smaller step), {} rejected line-search trials ({} searches ended with the full step after all), {} pivoting fallbacks",
+        sim.steps.iter().map(|s| s.increments).sum::<usize>(),
+        sim.steps.iter().map(|s| s.newton_iterations).sum::<usize>(),
+        sim.steps.iter().map(|s| s.newton_iterations).sum::<usize>()
+            - sim.history.increments.iter().map(|i| i.newton_iterations).sum::<usize>(),
+        c.failed_attempts,
+        c.rejected_trials,
+        c.line_search_fallbacks,
+        c.pivoting_fallbacks
+    );
+    for s in &sim.steps {
+        println!(
+            "    {:<22} {:>4} increments {:>5} Newton  {:>5.2} per increment",
+            s.name,
+            s.increments,
+            s.newton_iterations,
+            s.newton_iterations as f64 / s.increments.max(1) as f64
+        );
+    }
+    println!(
+        "  {:<42} {:>7} {:>10} {:>10} {:>7}",
+        "phase", "count", "unit ms", "total ms", "share"
+    );
+    let mut sum = 0.0;
+    for (name, n, unit) in rows {
+        let total = n as f64 * unit;
+        sum += total;
+        println!(
+            "  {:<42} {:>7} {:>10.4} {:>10.1} {:>6.1}%",
+            name,
+            n,
+            1e3 * unit,
+            1e3 * total,
+            100.0 * total / run_s
+        );
+    }
+    println!(
+        "  {:<42} {:>7} {:>10} {:>10.1} {:>6.1}%",
+        "other (Newton vectors, records, checks)",
+        "-",
+        "-",
+        1e3 * (run_s - sum),
+        100.0 * (run_s - sum) / run_s
+    );
+    if let Some((nnz, flops)) = k.static_factor_size() {
+        println!(
+            "  static LU: {nnz} entries in L (and U), {flops} multiply-adds per factorisation"
+        );
+    }
+    println!(
+        "  faer's pivoting sparse LU (COLAMD, supernodal) instead: {:.4} ms per factorisation + solve ({:.1}x), solutions agree to {:.1e} (relative)",
+        1e3 * t_pivot,
+        t_pivot / t_lu,
+        agreement
+    );
     Ok(())
 }

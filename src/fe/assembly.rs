@@ -5,12 +5,25 @@
 //! dof (contact acts through nodal constraints on existing dofs, so the
 //! pattern does not change when nodes come into or out of contact). The
 //! symbolic LU factorisation (faer, COLAMD ordering) is therefore computed
-//! once; every Newton iteration refactorises numerically. LU rather than
-//! Cholesky because the friction tangent is not symmetric.
+//! once; every Newton iteration refactorises numerically into a
+//! [`LuWorkspace`] that is allocated once per run, so the Newton loop does
+//! not allocate. LU rather than Cholesky because the friction tangent is not
+//! symmetric.
+//!
+//! **Two factorisations.** The default is [`StaticLu`]: approximate
+//! minimum degree order of A + Aᵀ with diagonal pivots, its structure fixed
+//! at [`Pattern::new`] (see [`super::static_lu`] for why). A matrix whose
+//! diagonal pivot is refused goes to faer's sparse LU (COLAMD, partial
+//! pivoting, supernodal) in the same call, so the answer never depends on
+//! the choice, only the time does; [`LuWorkspace::fallbacks`] counts them.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use super::static_lu::{StaticFactors, StaticLu};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::amd;
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuSymbolicParams, NumericLu, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, Par};
 
 /// Fixed sparsity pattern with value positions.
 pub struct Pattern {
@@ -20,6 +33,27 @@ pub struct Pattern {
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     lu: SymbolicLu<usize>,
+    /// Static-pivot LU on the AMD order (None if the pattern is not
+    /// structurally symmetric).
+    fast: Option<StaticLu>,
+}
+
+/// Numeric LU factor and scratch memory, reused over the Newton iterations
+/// of a run (made by [`Pattern::workspace`]).
+pub struct LuWorkspace {
+    numeric: NumericLu<usize, f64>,
+    mem: MemBuffer,
+    fast: Option<StaticFactors>,
+    work: Vec<f64>,
+    fallbacks: usize,
+}
+
+impl LuWorkspace {
+    /// Factorisations that went to the pivoting LU because a static pivot
+    /// was refused.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks
+    }
 }
 
 /// Error of the linear solve.
@@ -46,13 +80,35 @@ impl Pattern {
         }
         let symbolic =
             SymbolicSparseColMat::new_checked(n, n, col_ptr.clone(), None, row_idx.clone());
-        let lu = SymbolicLu::try_new(symbolic.as_ref()).expect("symbolic LU");
+        let lu = factorize_symbolic_lu(
+            symbolic.as_ref(),
+            LuSymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            },
+        )
+        .expect("symbolic LU");
+        let fast = {
+            let mut fwd = vec![0usize; n];
+            let mut inv = vec![0usize; n];
+            let mut mem = MemBuffer::new(amd::order_scratch::<usize>(n, row_idx.len()));
+            amd::order(
+                &mut fwd,
+                &mut inv,
+                symbolic.as_ref(),
+                amd::Control::default(),
+                MemStack::new(&mut mem),
+            )
+            .expect("AMD ordering");
+            StaticLu::new(&col_ptr, &row_idx, &fwd, &inv)
+        };
         Pattern {
             n,
             symbolic,
             col_ptr,
             row_idx,
             lu,
+            fast,
         }
     }
 
@@ -71,18 +127,72 @@ impl Pattern {
         }
     }
 
-    /// Solve K x = b in place (numeric LU on the fixed symbolic factorisation).
+    /// A factor and scratch memory for [`Pattern::solve_with`]: with
+    /// `static_pivots` the static-pivot LU is tried first, otherwise faer's
+    /// pivoting LU is used alone.
+    pub fn workspace(&self, static_pivots: bool) -> LuWorkspace {
+        let req = StackReq::any_of(&[
+            self.lu
+                .factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            self.lu.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        LuWorkspace {
+            numeric: NumericLu::new(),
+            mem: MemBuffer::new(req),
+            fast: self
+                .fast
+                .as_ref()
+                .filter(|_| static_pivots)
+                .map(|f| f.factors()),
+            work: vec![0.0; self.n],
+            fallbacks: 0,
+        }
+    }
+
+    /// Solve K x = b in place (numeric LU on the fixed symbolic
+    /// factorisation), allocating a workspace for this one solve.
     pub fn solve(&self, values: &[f64], b: &mut [f64]) -> Result<(), SingularMatrix> {
+        self.solve_with(&mut self.workspace(true), values, b)
+    }
+
+    /// Solve K x = b in place, factorising into `ws`.
+    pub fn solve_with(
+        &self,
+        ws: &mut LuWorkspace,
+        values: &[f64],
+        b: &mut [f64],
+    ) -> Result<(), SingularMatrix> {
         let mat = SparseColMatRef::new(self.symbolic.as_ref(), values);
-        let lu = Lu::try_new_with_symbolic(self.lu.clone(), mat)
+        if let (Some(fast), Some(f)) = (&self.fast, ws.fast.as_mut()) {
+            if fast.factorize(values, f).is_ok() {
+                fast.solve(f, b, &mut ws.work);
+                return finite(b);
+            }
+            ws.fallbacks += 1;
+        }
+        let stack = MemStack::new(&mut ws.mem);
+        let lu = self
+            .lu
+            .factorize_numeric_lu(&mut ws.numeric, mat, Par::Seq, stack, Default::default())
             .map_err(|e| SingularMatrix(format!("{e:?}")))?;
         let rhs = faer::MatMut::from_column_major_slice_mut(b, self.n, 1);
-        lu.solve_in_place(rhs);
-        if b.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(SingularMatrix("non-finite solution".into()))
-        }
+        lu.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut ws.mem));
+        finite(b)
+    }
+
+    /// Entries of the static factor L (and U) below (above) the diagonal,
+    /// and multiply-adds per factorisation; None without the static LU.
+    pub fn static_factor_size(&self) -> Option<(usize, usize)> {
+        self.fast.as_ref().map(|f| (f.factor_nnz(), f.flops()))
+    }
+}
+
+/// A solution with a non-finite entry is a singular matrix.
+fn finite(b: &[f64]) -> Result<(), SingularMatrix> {
+    if b.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(SingularMatrix("non-finite solution".into()))
     }
 }
 

@@ -11,7 +11,7 @@ use super::observer::{Action, Observer};
 use super::reference::Reference;
 use super::solver::Solver;
 use super::state::State;
-use super::stepper::{Attempt, Stepper};
+use super::stepper::{Attempt, SolveCounts, Stepper, Workspace};
 use super::steps::Step;
 use serde::Serialize;
 use std::borrow::Cow;
@@ -69,6 +69,8 @@ pub struct RunOutcome {
     pub failure: Option<FeError>,
     /// The reference configuration at the end (moved if the observer moved it).
     pub reference: Reference,
+    /// The solver's work in this run.
+    pub counts: SolveCounts,
 }
 
 /// How one step ended, if the run ends with it.
@@ -95,12 +97,19 @@ impl<'a> Solver<'a> {
         let mut status = RunStatus::Completed;
         let mut failure = None;
         let first = cursor.step;
+        let mut ws = Workspace::new(&self.system(&reference));
         for (si, step) in steps.iter().enumerate().skip(first) {
             if !(resuming && si == first) {
                 cursor.begin_step(si, step, &state);
             }
-            let (increments, newton, end) =
-                self.run_step(step, &mut state, &mut cursor, &mut reference, observer);
+            let (increments, newton, end) = self.run_step(
+                step,
+                &mut state,
+                &mut cursor,
+                &mut reference,
+                observer,
+                &mut ws,
+            );
             let summary = StepSummary {
                 name: step.name.clone(),
                 end_time_s: state.time_s,
@@ -133,6 +142,7 @@ impl<'a> Solver<'a> {
             status,
             failure,
             reference: reference.into_owned(),
+            counts: ws.counts,
         }
     }
 
@@ -146,6 +156,7 @@ impl<'a> Solver<'a> {
         cursor: &mut Cursor,
         reference: &mut Cow<'_, Reference>,
         observer: &mut dyn Observer,
+        ws: &mut Workspace,
     ) -> (usize, usize, Option<StepEnd>) {
         let params = self.params();
         let dt_min = params.min_increment * step.duration_s;
@@ -168,9 +179,11 @@ impl<'a> Solver<'a> {
                 dt,
                 cursor.predictor.as_ref(),
                 &mut newton,
+                ws,
             ) {
                 Ok(inc) => inc,
                 Err(a) => {
+                    ws.counts.failed_attempts += 1;
                     cursor.dt_s *= params.cutback;
                     if cursor.dt_s < dt_min {
                         let dt_failed = cursor.dt_s / params.cutback;

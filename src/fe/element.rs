@@ -30,7 +30,7 @@
 //! slices), so an 8-node hexahedron for the 3D models of Fig. 13 can be added
 //! as another implementation.
 
-use crate::material::Material;
+use crate::material::{Material, TimeStep};
 use nalgebra::Matrix3;
 
 /// An element computation failed because the element is inverted.
@@ -50,7 +50,7 @@ pub trait Element: Send + Sync {
     fn n_gauss(&self) -> usize;
     /// Internal force `f` (length `dim * n_nodes`) and, if given, the tangent
     /// `k` (row-major, `(dim n_nodes)^2`) at displacement `u`, for reference
-    /// coordinates `x0` (flat, node-major). `h_n` / `h_new` hold
+    /// coordinates `x0` (flat, node-major), over the time step `step`. `h_n` / `h_new` hold
     /// `n_gauss * material.history_len()` values. Returns the stored energy
     /// (long-term, for diagnostics) or [`Inverted`] when det F ≤ 0 anywhere.
     #[allow(clippy::too_many_arguments)]
@@ -59,7 +59,7 @@ pub trait Element: Send + Sync {
         x0: &[f64],
         u: &[f64],
         material: &dyn Material,
-        dt: f64,
+        step: &TimeStep,
         h_n: &[f64],
         h_new: &mut [f64],
         f: &mut [f64],
@@ -198,17 +198,18 @@ impl Element for Quad4 {
         x0: &[f64],
         u: &[f64],
         material: &dyn Material,
-        dt: f64,
+        step: &TimeStep,
         h_n: &[f64],
         h_new: &mut [f64],
         f: &mut [f64],
-        mut k: Option<&mut [f64]>,
+        k: Option<&mut [f64]>,
     ) -> Result<(), Inverted> {
         let nh = material.history_len();
         f[..8].iter_mut().for_each(|v| *v = 0.0);
-        if let Some(k) = k.as_deref_mut() {
-            k[..64].iter_mut().for_each(|v| *v = 0.0);
-        }
+        // The tangent is accumulated in a fixed-size local array (no bounds
+        // checks, kept in cache) and copied out at the end.
+        let want_k = k.is_some();
+        let mut kl = [0.0f64; 64];
         // Centre quantities for F-bar.
         let (g0r, _) = grad_ref(x0, 0.0, 0.0);
         let F0 = def_grad(u, &g0r);
@@ -239,7 +240,7 @@ impl Element for Quad4 {
             let ([c11, c22, c12], Cb) = modified_cauchy_green(&F, a2);
             let hn = &h_n[gp * nh..(gp + 1) * nh];
             let hnew = &mut h_new[gp * nh..(gp + 1) * nh];
-            let (S, D) = material.update(&Cb, dt, hn, hnew);
+            let (S, D) = material.update_prepared(&Cb, step, hn, hnew);
             let s = [S[(0, 0)], S[(1, 1)], S[(0, 1)]];
             let cv = [0.5 * c11, 0.5 * c22, c12];
             // B0 (3 x 8)
@@ -261,7 +262,7 @@ impl Element for Quad4 {
             for c in 0..8 {
                 f[c] += w * (bb[0][c] * s[0] + bb[1][c] * s[1] + bb[2][c] * s[2]);
             }
-            if let Some(k) = k.as_deref_mut() {
+            if want_k {
                 let idx = [0usize, 1, 3];
                 let mut d = [[0.0; 3]; 3];
                 for r in 0..3 {
@@ -282,34 +283,59 @@ impl Element for Quad4 {
                 }
                 let sc = s[0] * cv[0] + s[1] * cv[1] + s[2] * cv[2];
                 let s2 = [[s[0], s[2]], [s[2], s[1]]];
-                for a in 0..4 {
-                    for b in 0..4 {
-                        // ∇N_a · S ∇N_b
-                        let mut gab = 0.0;
+                // ∇N_a · S ∇N_b
+                let mut gab = [[0.0; 4]; 4];
+                for (a, ga) in gab.iter_mut().enumerate() {
+                    for (b, g) in ga.iter_mut().enumerate() {
                         for i in 0..2 {
                             for j in 0..2 {
-                                gab += gr[a][i] * s2[i][j] * gr[b][j];
-                            }
-                        }
-                        for i in 0..2 {
-                            for j in 0..2 {
-                                let r = 2 * a + i;
-                                let c = 2 * b + j;
-                                let mat =
-                                    bb[0][r] * db[0][c] + bb[1][r] * db[1][c] + bb[2][r] * db[2][c];
-                                let mut geo = if i == j { gab } else { 0.0 };
-                                if self.fbar {
-                                    let h = gs[b][i] * gs[a][j];
-                                    let h0 = g0[b][i] * g0[a][j];
-                                    geo +=
-                                        q[c] * sb[r] + sb[c] * q[r] + sc * (q[r] * q[c] - h0 + h);
-                                }
-                                k[r * 8 + c] += w * (mat + a2 * geo);
+                                *g += gr[a][i] * s2[i][j] * gr[b][j];
                             }
                         }
                     }
                 }
+                // Branch-free form over the column dof c = 2b + j, so the
+                // inner loop runs on fixed-length arrays (vectorised):
+                //   geo_rc = δ_ij G_ab + f [q_c sB_r + sB_c q_r
+                //            + (S̄·c)(q_r q_c − g0_b,i g0_a,j + g_b,i g_a,j)],
+                // f = 1 with F-bar, 0 without.
+                let fb = if self.fbar { 1.0 } else { 0.0 };
+                let mut gcol = [[0.0; 8]; 2];
+                let mut g0col = [[0.0; 8]; 2];
+                let mut gabc = [[[0.0; 8]; 2]; 4];
+                for c in 0..8 {
+                    let (b, j) = (c / 2, c % 2);
+                    for i in 0..2 {
+                        gcol[i][c] = gs[b][i];
+                        g0col[i][c] = g0[b][i];
+                    }
+                    for (a, ga) in gabc.iter_mut().enumerate() {
+                        ga[j][c] = gab[a][b];
+                    }
+                }
+                let wa2 = w * a2;
+                for r in 0..8 {
+                    let (a, i) = (r / 2, r % 2);
+                    let mut ta = [0.0; 8];
+                    let mut t0a = [0.0; 8];
+                    for c in 0..8 {
+                        ta[c] = gs[a][c % 2];
+                        t0a[c] = g0[a][c % 2];
+                    }
+                    let (w0, w1, w2) = (w * bb[0][r], w * bb[1][r], w * bb[2][r]);
+                    let (qr, sbr) = (fb * q[r], fb * sb[r]);
+                    let fsc = fb * sc;
+                    let row = &mut kl[8 * r..8 * r + 8];
+                    for c in 0..8 {
+                        let h = gcol[i][c] * ta[c] - g0col[i][c] * t0a[c];
+                        let geo = gabc[a][i][c] + q[c] * sbr + sb[c] * qr + fsc * (q[r] * q[c] + h);
+                        row[c] += w0 * db[0][c] + w1 * db[1][c] + w2 * db[2][c] + wa2 * geo;
+                    }
+                }
             }
+        }
+        if let Some(k) = k {
+            k[..64].copy_from_slice(&kl);
         }
         Ok(())
     }
@@ -332,8 +358,17 @@ pub(crate) mod tests {
         let (x0, u) = sample_element();
         let mut f = [0.0; 8];
         let mut k = [0.0; 64];
-        el.compute(&x0, &u, &m, 1.0, &[], &mut [], &mut f, Some(&mut k))
-            .unwrap();
+        el.compute(
+            &x0,
+            &u,
+            &m,
+            &TimeStep::plain(1.0),
+            &[],
+            &mut [],
+            &mut f,
+            Some(&mut k),
+        )
+        .unwrap();
         let h = 1e-6;
         let mut worst: f64 = 0.0;
         let kmax = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -344,10 +379,28 @@ pub(crate) mod tests {
             um[c] -= h;
             let mut fp = [0.0; 8];
             let mut fm = [0.0; 8];
-            el.compute(&x0, &up, &m, 1.0, &[], &mut [], &mut fp, None)
-                .unwrap();
-            el.compute(&x0, &um, &m, 1.0, &[], &mut [], &mut fm, None)
-                .unwrap();
+            el.compute(
+                &x0,
+                &up,
+                &m,
+                &TimeStep::plain(1.0),
+                &[],
+                &mut [],
+                &mut fp,
+                None,
+            )
+            .unwrap();
+            el.compute(
+                &x0,
+                &um,
+                &m,
+                &TimeStep::plain(1.0),
+                &[],
+                &mut [],
+                &mut fm,
+                None,
+            )
+            .unwrap();
             for r in 0..8 {
                 let fd = (fp[r] - fm[r]) / (2.0 * h);
                 worst = worst.max((fd - k[r * 8 + c]).abs() / kmax);
@@ -390,8 +443,17 @@ pub(crate) mod tests {
                 .sum::<f64>()
         };
         let mut f = [0.0; 8];
-        el.compute(&x0, &u, &m, 1.0, &[], &mut [], &mut f, None)
-            .unwrap();
+        el.compute(
+            &x0,
+            &u,
+            &m,
+            &TimeStep::plain(1.0),
+            &[],
+            &mut [],
+            &mut f,
+            None,
+        )
+        .unwrap();
         for c in 0..8 {
             let h = 1e-6;
             let mut up = u.clone();
@@ -409,7 +471,16 @@ pub(crate) mod tests {
         let x0 = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
         let u = [0.0, 0.0, 0.0, 0.0, 0.0, -2.0, 0.0, -2.0];
         let mut f = [0.0; 8];
-        let r = Quad4::default().compute(&x0, &u, &m, 1.0, &[], &mut [], &mut f, None);
+        let r = Quad4::default().compute(
+            &x0,
+            &u,
+            &m,
+            &TimeStep::plain(1.0),
+            &[],
+            &mut [],
+            &mut f,
+            None,
+        );
         assert!(r.is_err());
     }
 }

@@ -43,6 +43,12 @@ pub struct Params {
     /// and surface height, scaled by Δt/Δt_prev, capped at 2); the converged
     /// answer does not depend on the start, only the iteration count does.
     pub predictor: bool,
+    /// Linear solver: the static-pivot LU on the AMD order first (true,
+    /// default; falls back to the pivoting LU for a matrix whose diagonal
+    /// pivot it refuses), or faer's partial-pivoting sparse LU alone
+    /// (false). Both give the same solution to round-off; see
+    /// [`super::static_lu`].
+    pub static_pivots: bool,
 }
 
 impl Default for Params {
@@ -63,6 +69,7 @@ impl Default for Params {
             full_step_growth: 10.0,
             keep_frames: true,
             predictor: true,
+            static_pivots: true,
         }
     }
 }

@@ -17,6 +17,7 @@ use super::observer::{Action, Observer};
 use super::params::Params;
 use super::reference::Reference;
 use super::state::{ContactHistory, Frame, IncrementRecord, State};
+use super::stepper::SolveCounts;
 use super::steps::Step;
 use super::system::System;
 use super::topology::Topology;
@@ -40,6 +41,8 @@ pub struct Simulation {
     /// Direction d = ±1 of the counter surface's motion along x
     /// ([`Model::sliding_direction`]).
     pub sliding_direction: f64,
+    /// The solver's work in this run.
+    pub counts: SolveCounts,
 }
 
 impl Simulation {
@@ -296,6 +299,7 @@ impl<'a> Solver<'a> {
             failure: out.failure,
             centre_node: self.centre_node(),
             sliding_direction: self.direction,
+            counts: out.counts,
         }
     }
 }

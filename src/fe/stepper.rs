@@ -6,6 +6,7 @@
 //! record, which the driver commits, or the reason it failed, after which
 //! the driver retries from the same committed state with a smaller Δt.
 
+use super::assembly::LuWorkspace;
 use super::contact::mount;
 use super::cursor::{Predictor, StepStart};
 use super::record::{converged, Solution};
@@ -42,6 +43,48 @@ struct Counts {
     iterations: usize,
     /// Augmented-Lagrangian solves.
     augmentations: usize,
+}
+
+/// Buffers of the Newton loop, allocated once per run: the LU factor and
+/// its scratch memory, the correction and the line-search trial iterate.
+pub(crate) struct Workspace {
+    pub lu: LuWorkspace,
+    du: Vec<f64>,
+    ut: Vec<f64>,
+    /// What the Newton loop did so far.
+    pub counts: SolveCounts,
+}
+
+/// What the solver did in a run: the units of work behind its wall time
+/// (`treadwear bench fe --profile` multiplies them by the unit costs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct SolveCounts {
+    /// Evaluations of residual and tangent (elements and contact).
+    pub assemblies: usize,
+    /// Numeric LU factorisations (one per Newton iteration).
+    pub factorizations: usize,
+    /// Of those, the ones that went to the pivoting LU.
+    pub pivoting_fallbacks: usize,
+    /// Line-search trials that were rejected (an assembly each).
+    pub rejected_trials: usize,
+    /// Increment attempts that failed and were retried with a smaller Δt.
+    pub failed_attempts: usize,
+    /// Line searches in which no shorter step decreased the residual, so
+    /// that the full Newton step was taken after all.
+    pub line_search_fallbacks: usize,
+}
+
+impl Workspace {
+    /// Buffers for `system`'s topology.
+    pub fn new(system: &System) -> Self {
+        let topo = system.topology;
+        Workspace {
+            lu: topo.pattern.workspace(system.params.static_pivots),
+            du: vec![0.0; topo.n_equations()],
+            ut: vec![0.0; 2 * topo.n_nodes],
+            counts: SolveCounts::default(),
+        }
+    }
 }
 
 /// Runs increments of one step on a [`System`].
@@ -141,6 +184,7 @@ impl<'s> Stepper<'s> {
         dt: f64,
         prev: Option<&Predictor>,
         newton_total: &mut usize,
+        ws: &mut Workspace,
     ) -> Result<Increment, Attempt> {
         let sys = &self.system;
         let loads = self.loads(step, start, tau, dt);
@@ -157,9 +201,9 @@ impl<'s> Stepper<'s> {
                 base,
                 lambda: &lambda,
             };
-            self.assemble_start(&mut x, &mut predicted, held, &mut ev)?;
+            self.assemble_start(&mut x, &mut predicted, held, &mut ev, &mut ws.counts)?;
             let it = self
-                .newton(&mut x, &mut ev, &mut trial, held, &mut counts)
+                .newton(&mut x, &mut ev, &mut trial, held, &mut counts, ws)
                 .inspect_err(|_| *newton_total += counts.iterations)?;
             max_solve_iterations = max_solve_iterations.max(it);
             let (pen, new_lambda) = self.uzawa(&x, &lambda);
@@ -208,11 +252,14 @@ impl<'s> Stepper<'s> {
         predicted: &mut bool,
         held: Held,
         ev: &mut Evaluation,
+        counts: &mut SolveCounts,
     ) -> Result<(), Attempt> {
         let sys = &self.system;
         let (loads, base) = (held.loads, held.base);
+        counts.assemblies += 1;
         let mut r = sys.assemble(&x.u, x.ys, held, ev);
         if r.is_err() && *predicted {
+            counts.assemblies += 1;
             x.u.copy_from_slice(&base.u);
             if let Control::Force(_) = loads.control {
                 x.ys = base.ys;
@@ -234,6 +281,7 @@ impl<'s> Stepper<'s> {
         trial: &mut Evaluation,
         held: Held,
         counts: &mut Counts,
+        ws: &mut Workspace,
     ) -> Result<usize, Attempt> {
         let sys = &self.system;
         let loads = held.loads;
@@ -248,26 +296,37 @@ impl<'s> Stepper<'s> {
             }
             it += 1;
             counts.iterations += 1;
-            let mut du: Vec<f64> = ev.res.iter().map(|v| -v).collect();
-            if sys.topology.pattern.solve(&ev.values, &mut du).is_err() {
+            let mut du = std::mem::take(&mut ws.du);
+            for (d, r) in du.iter_mut().zip(&ev.res) {
+                *d = -r;
+            }
+            let fallbacks = ws.lu.fallbacks();
+            let solved = sys
+                .topology
+                .pattern
+                .solve_with(&mut ws.lu, &ev.values, &mut du);
+            ws.counts.factorizations += 1;
+            ws.counts.pivoting_fallbacks += ws.lu.fallbacks() - fallbacks;
+            ws.du = du;
+            if solved.is_err() {
                 return Err(Attempt::Singular {
                     iterations: counts.iterations,
                 });
             }
-            let alpha =
-                self.line_search(x, &du, ev, trial, held)
-                    .map_err(|inverted| match inverted {
-                        Some((element, det_f)) => Attempt::Inverted { element, det_f },
-                        None => Attempt::Diverged {
-                            residual: rnorm,
-                            iterations: counts.iterations,
-                        },
-                    })?;
+            let alpha = self
+                .line_search(x, &ws.du, &mut ws.ut, ev, trial, held, &mut ws.counts)
+                .map_err(|inverted| match inverted {
+                    Some((element, det_f)) => Attempt::Inverted { element, det_f },
+                    None => Attempt::Diverged {
+                        residual: rnorm,
+                        iterations: counts.iterations,
+                    },
+                })?;
             let rn = norm_inf(&ev.res);
             // Round-off floor: a correction below 1e-12 of the element size
             // with a residual near the tolerance is converged.
             if alpha == 1.0
-                && norm_inf(&du) < 1e-12 * sys.reference.force_scale
+                && norm_inf(&ws.du) < 1e-12 * sys.reference.force_scale
                 && rn < 1e3 * sys.tolerance(loads.load, &ev.fint)
             {
                 break;
@@ -290,13 +349,16 @@ impl<'s> Stepper<'s> {
     /// raise the residual transiently). On acceptance the iterate and `ev`
     /// are updated and α is returned; otherwise the last inverted element,
     /// if any.
+    #[allow(clippy::too_many_arguments)]
     fn line_search(
         &self,
         x: &mut Iterate,
         du: &[f64],
+        ut: &mut Vec<f64>,
         ev: &mut Evaluation,
         trial: &mut Evaluation,
         held: Held,
+        counts: &mut SolveCounts,
     ) -> Result<f64, Option<(usize, f64)>> {
         let sys = &self.system;
         let r2 = norm2(&ev.res);
@@ -307,15 +369,17 @@ impl<'s> Stepper<'s> {
             let fallback = ls == n_ls + 1;
             if fallback {
                 alpha = 1.0;
+                counts.line_search_fallbacks += 1;
             }
-            let mut ut = x.u.clone();
+            ut.copy_from_slice(&x.u);
             for (d, e) in sys.topology.eq.iter().enumerate() {
                 if let Some(q) = e {
                     ut[d] += alpha * du[*q];
                 }
             }
             let yt = x.ys + alpha * du[sys.topology.eq_s];
-            match sys.assemble(&ut, yt, held, trial) {
+            counts.assemblies += 1;
+            match sys.assemble(ut, yt, held, trial) {
                 Ok(()) => {
                     let r2t = norm2(&trial.res);
                     let growth = if ls == 0 {
@@ -324,7 +388,7 @@ impl<'s> Stepper<'s> {
                         1.0
                     };
                     if (r2t < r2 * growth || n_ls == 0 || fallback) && r2t.is_finite() {
-                        x.u = ut;
+                        std::mem::swap(&mut x.u, ut);
                         x.ys = yt;
                         std::mem::swap(ev, trial);
                         return Ok(alpha);
@@ -332,6 +396,7 @@ impl<'s> Stepper<'s> {
                 }
                 Err(e) => last_inv = Some(e),
             }
+            counts.rejected_trials += 1;
             if n_ls == 0 {
                 break;
             }

@@ -16,6 +16,7 @@ use super::params::Params;
 use super::reference::Reference;
 use super::state::State;
 use super::topology::{Topology, NONE};
+use crate::material::TimeStep;
 
 /// Vertical control of the counter surface in one increment.
 #[derive(Debug, Clone, Copy)]
@@ -60,6 +61,8 @@ pub(crate) struct Evaluation {
     pub res: Vec<f64>,
     pub fint: Vec<f64>,
     pub history: Vec<f64>,
+    /// The material's per-increment constants and the Δt they are for.
+    prepared: (f64, Vec<f64>),
 }
 
 impl Evaluation {
@@ -70,6 +73,7 @@ impl Evaluation {
             res: vec![0.0; topology.pattern.n],
             fint: vec![0.0; n_dofs],
             history: history.to_vec(),
+            prepared: (f64::NAN, Vec::new()),
         }
     }
 }
@@ -173,6 +177,14 @@ impl<'s> System<'s> {
         let mut fe = [0.0; 8];
         let mut ke = [0.0; 64];
         let nh = self.nh;
+        if ev.prepared.0 != dt {
+            self.model.material.prepare(dt, &mut ev.prepared.1);
+            ev.prepared.0 = dt;
+        }
+        let step = TimeStep {
+            dt,
+            prepared: &ev.prepared.1,
+        };
         for (e, el) in topo.elements.iter().enumerate() {
             for a in 0..4 {
                 x0[2 * a] = nodes[el[a]][0];
@@ -186,7 +198,7 @@ impl<'s> System<'s> {
                     &x0,
                     &ue,
                     self.model.material,
-                    dt,
+                    &step,
                     &base.history[e * nh..(e + 1) * nh],
                     &mut ev.history[e * nh..(e + 1) * nh],
                     &mut fe,
@@ -214,7 +226,7 @@ impl<'s> System<'s> {
 
     /// Contact forces of the counter surface and the mount face, and the
     /// counter surface's equation (force or position control).
-    fn assemble_contact(&self, u: &[f64], ys: f64, held: Held, ev: &mut Evaluation) {
+    pub(crate) fn assemble_contact(&self, u: &[f64], ys: f64, held: Held, ev: &mut Evaluation) {
         let Held {
             loads,
             base,

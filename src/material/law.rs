@@ -33,6 +33,48 @@ pub trait Material: Send + Sync {
         h_n: &[f64],
         h_new: &mut [f64],
     ) -> (Matrix3<f64>, Matrix6<f64>);
+
+    /// Constants of the time integration over a step `dt` that do not
+    /// depend on the deformation (the relaxation factors of Eq. 13 for the
+    /// generalized Maxwell model), written to `out`. A solver computes them
+    /// once per increment instead of once per Gauss point and iteration and
+    /// hands them to [`Material::update_prepared`]. Default: none.
+    fn prepare(&self, dt: f64, out: &mut Vec<f64>) {
+        let _ = dt;
+        out.clear();
+    }
+
+    /// [`Material::update`] with the constants of [`Material::prepare`] for
+    /// `step.dt`; the result is the same (bit for bit for the laws of this
+    /// crate).
+    #[allow(non_snake_case)]
+    fn update_prepared(
+        &self,
+        C: &Matrix3<f64>,
+        step: &TimeStep,
+        h_n: &[f64],
+        h_new: &mut [f64],
+    ) -> (Matrix3<f64>, Matrix6<f64>) {
+        self.update(C, step.dt, h_n, h_new)
+    }
+}
+
+/// The time step of one increment with the material's per-increment
+/// constants ([`Material::prepare`]).
+#[derive(Debug, Clone, Copy)]
+pub struct TimeStep<'a> {
+    /// Δt (s).
+    pub dt: f64,
+    /// What [`Material::prepare`] wrote for `dt`.
+    pub prepared: &'a [f64],
+}
+
+impl TimeStep<'static> {
+    /// A step without prepared constants: materials that need them compute
+    /// them on the fly.
+    pub fn plain(dt: f64) -> Self {
+        TimeStep { dt, prepared: &[] }
+    }
 }
 
 /// A material without history: stress and tangent depend on `C` alone, so

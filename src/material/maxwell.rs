@@ -2,7 +2,7 @@
 //! Eq. 7-14; Kaliske & Rothert 1997).
 
 use super::error::{positive, ParamError};
-use super::law::Material;
+use super::law::{Material, TimeStep};
 use super::voigt::{assemble, from_voigt, Kinematics};
 use super::yeoh::{Yeoh, PAPER_C10, PAPER_C20, PAPER_C30, PAPER_NU};
 use nalgebra::{Matrix3, Matrix6, Vector6};
@@ -231,17 +231,23 @@ impl Material for Viscoelastic {
         h_n: &[f64],
         h_new: &mut [f64],
     ) -> (Matrix3<f64>, Matrix6<f64>) {
-        let n = self.prony.len();
-        debug_assert!(h_n.len() == 6 * (n + 1) && h_new.len() == 6 * (n + 1));
-        debug_assert!(dt >= 0.0);
-        let k = Kinematics::new(C);
-        let (s_eq, a, coef) = self.eq.iso_parts(&k);
-        let (s_vol, [gv, dv]) = self.eq.vol.parts(&k);
-        let s_eq_n = Vector6::from_column_slice(&h_n[6 * n..6 * n + 6]);
-        let ds = s_eq - s_eq_n;
-        let mut s = s_eq + s_vol;
-        let mut factor = 1.0;
-        for (b, (&tau, &r)) in self.prony.tau.iter().zip(&self.ratio).enumerate() {
+        let mut prepared = Vec::with_capacity(2 * self.prony.len());
+        self.prepare(dt, &mut prepared);
+        self.update_prepared(
+            C,
+            &TimeStep {
+                dt,
+                prepared: &prepared,
+            },
+            h_n,
+            h_new,
+        )
+    }
+
+    /// `[e_1, (γ_1/γ∞) g_1, e_2, (γ_2/γ∞) g_2, ...]` of Eq. 13 for `dt`.
+    fn prepare(&self, dt: f64, out: &mut Vec<f64>) {
+        out.clear();
+        for (&tau, &r) in self.prony.tau.iter().zip(&self.ratio) {
             let x = dt / tau;
             // e_k = exp(-x), g_k = (1 - e_k)/x; below x = 1e-3 the Taylor
             // series (error < x⁴/120 ≈ 1e-14) avoids the cancellation in 1 - e_k.
@@ -251,7 +257,34 @@ impl Material for Viscoelastic {
             } else {
                 1.0 - x * (0.5 - x * (1.0 / 6.0 - x / 24.0))
             };
-            let rg = r * g;
+            out.push(e);
+            out.push(r * g);
+        }
+    }
+
+    #[allow(non_snake_case)]
+    fn update_prepared(
+        &self,
+        C: &Matrix3<f64>,
+        step: &TimeStep,
+        h_n: &[f64],
+        h_new: &mut [f64],
+    ) -> (Matrix3<f64>, Matrix6<f64>) {
+        let n = self.prony.len();
+        if step.prepared.len() != 2 * n {
+            return self.update(C, step.dt, h_n, h_new);
+        }
+        debug_assert!(h_n.len() == 6 * (n + 1) && h_new.len() == 6 * (n + 1));
+        debug_assert!(step.dt >= 0.0);
+        let k = Kinematics::new(C);
+        let (s_eq, a, coef) = self.eq.iso_parts(&k);
+        let (s_vol, [gv, dv]) = self.eq.vol.parts(&k);
+        let s_eq_n = Vector6::from_column_slice(&h_n[6 * n..6 * n + 6]);
+        let ds = s_eq - s_eq_n;
+        let mut s = s_eq + s_vol;
+        let mut factor = 1.0;
+        for (b, eg) in step.prepared.chunks_exact(2).enumerate() {
+            let (e, rg) = (eg[0], eg[1]);
             let off = 6 * b;
             for i in 0..6 {
                 let v = e * h_n[off + i] + rg * ds[i];

@@ -28,7 +28,7 @@ mod yeoh;
 pub use error::ParamError;
 pub(crate) use error::{finite, positive};
 pub use friction::{FrictionError, FrictionMap, Interpolated};
-pub use law::{cauchy_stress, Hyperelastic, Material};
+pub use law::{cauchy_stress, Hyperelastic, Material, TimeStep};
 pub use maxwell::{Prony, Viscoelastic, PAPER_GAMMA, PAPER_TAU};
 pub use neo_hooke::NeoHooke;
 pub use volumetric::Volumetric;

@@ -103,16 +103,37 @@ pub fn assemble(
     let ci = &k.Cinv;
     let one = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
     let mut m = Matrix6::zeros();
-    for (r, &(i, j)) in VOIGT.iter().enumerate() {
-        let (ar, cr, or) = (alpha * a[r], c[r], one[r]);
-        for (col, &(p, q)) in VOIGT.iter().enumerate().skip(r) {
-            let sym = 0.5 * (ci[(i, p)] * ci[(j, q)] + ci[(i, q)] * ci[(j, p)]);
-            let v = ar * a[col]
-                + beta * (or * c[col] + cr * one[col])
-                + gamma * cr * c[col]
-                + delta * sym;
-            m[(r, col)] = v;
-            m[(col, r)] = v;
+    // With C13 = C23 = 0 (plane strain, as in every 2D model) the entries
+    // coupling the slots (11, 22, 33, 12) with (23, 13) are exactly zero
+    // (a, c and the products of C⁻¹ vanish there), so only the two diagonal
+    // blocks are computed: 13 entries instead of 21, the same values.
+    let plane = ci[(0, 2)] == 0.0 && ci[(1, 2)] == 0.0 && a[4] == 0.0 && a[5] == 0.0;
+    let mut entry = |r: usize, col: usize| {
+        let ((i, j), (p, q)) = (VOIGT[r], VOIGT[col]);
+        let sym = 0.5 * (ci[(i, p)] * ci[(j, q)] + ci[(i, q)] * ci[(j, p)]);
+        let v = alpha * a[r] * a[col]
+            + beta * (one[r] * c[col] + c[r] * one[col])
+            + gamma * c[r] * c[col]
+            + delta * sym;
+        m[(r, col)] = v;
+        m[(col, r)] = v;
+    };
+    if plane {
+        for r in 0..4 {
+            for col in r..4 {
+                entry(r, col);
+            }
+        }
+        for r in 4..6 {
+            for col in r..6 {
+                entry(r, col);
+            }
+        }
+    } else {
+        for r in 0..6 {
+            for col in r..6 {
+                entry(r, col);
+            }
         }
     }
     m
