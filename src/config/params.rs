@@ -34,6 +34,7 @@
 //! ```
 
 use super::campaign::Doc;
+use super::error::ConfigError;
 use super::toml_doc::parse_toml;
 use crate::error::Result;
 use crate::fe::FrictionLaw;
@@ -166,6 +167,36 @@ impl StageParams {
             doc.positive("wear.a_w", w.a_w)?;
         }
         Ok(p)
+    }
+}
+
+/// Read the wear law of a parameter file (`treadwear fit wear --out DIR`
+/// writes `DIR/wear.toml`; `treadwear wear --wear FILE.toml` reads it): the
+/// whole file is validated as a [`StageParams`] file and must hold `[wear]`.
+pub fn read_wear_law(path: &Path) -> Result<WearLawTable> {
+    StageParams::read(path)?.wear.ok_or_else(|| {
+        ConfigError::MissingKey {
+            file: path.to_path_buf(),
+            key: "[wear]".into(),
+        }
+        .into()
+    })
+}
+
+impl WearLawTable {
+    /// The `[wear]` table as TOML text that [`read_wear_law`] reads back
+    /// exactly: the numbers are written in Rust's shortest round-trip form.
+    pub fn to_toml(&self) -> String {
+        let basis = match self.basis {
+            WearBasis::Block => "block",
+        };
+        format!(
+            "[wear]              # wear law V̇ = k_w Ḋ^a_w (Eq. 42)\n\
+             k_w = {:?}\n\
+             a_w = {:?}\n\
+             basis = \"{basis}\"     # whole-block quantities (Eq. 59-60)\n",
+            self.k_w, self.a_w
+        )
     }
 }
 
