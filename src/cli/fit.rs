@@ -1,9 +1,13 @@
-//! `treadwear fit yeoh|prony`: parameter identification (Section 2.3.1-2.3.2).
+//! `treadwear fit yeoh|prony|wear`: parameter identification (Sections
+//! 2.3.1-2.3.2 and 3.2).
 
 use crate::config::MaterialFile;
 use crate::error::{Error, Result};
-use crate::identify::{Mode, PronyFitParams};
-use crate::pipeline::fit::{fit_prony_file, fit_yeoh_file};
+use crate::identify::{ErrorMeasure, Mode, PronyFitParams, WearLawForm};
+use crate::pipeline::fit::{
+    fit_prony_file, fit_wear_campaign, fit_yeoh_file, form_name, measure_name, sig, MuSource,
+    RECOMMENDED,
+};
 use std::path::PathBuf;
 
 /// What to identify.
@@ -13,6 +17,8 @@ pub enum What {
     Yeoh(YeohArgs),
     /// Prony series from a storage/loss master curve (Eq. 33-39).
     Prony(PronyArgs),
+    /// Wear law k_w, a_w from a campaign's wear.csv (Eq. 59-62, Table 3).
+    Wear(WearArgs),
 }
 
 /// Arguments of `treadwear fit yeoh`.
@@ -60,12 +66,119 @@ pub struct PronyArgs {
     pub out: PathBuf,
 }
 
+/// Form of the wear law (`--law`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LawArg {
+    /// a_w = 1: V̇ = k_w Ḋ.
+    Linear,
+    /// V̇ = k_w Ḋ^a_w, k_w and a_w fitted.
+    Power,
+}
+
+/// Error measure minimised (`--error`, Eq. 61).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ErrorArg {
+    /// Absolute: √(1/n Σ (V̇_exp − V̇)²).
+    Abs,
+    /// Relative: each residual divided by V̇_exp.
+    Rel,
+}
+
+/// Arguments of `treadwear fit wear`.
+#[derive(Debug, clap::Args)]
+pub struct WearArgs {
+    /// Campaign folder with campaign.toml ([block]), wear.csv and, for rows
+    /// without a mu column, friction.csv.
+    pub campaign: PathBuf,
+    /// Only this law (with --error, default rel). Without --law and --error
+    /// all four fits of Table 3 are printed.
+    #[arg(long)]
+    pub law: Option<LawArg>,
+    /// Only this error measure (with --law, default linear).
+    #[arg(long)]
+    pub error: Option<ErrorArg>,
+    /// Output folder for wear.toml and wear_fit.svg (nothing is written without it).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
 /// Run `treadwear fit`.
 pub fn run(what: &What) -> Result<()> {
     match what {
         What::Yeoh(a) => run_yeoh(a),
         What::Prony(a) => run_prony(a),
+        What::Wear(a) => run_wear(a),
     }
+}
+
+fn run_wear(a: &WearArgs) -> Result<()> {
+    let only = match (a.law, a.error) {
+        (None, None) => None,
+        (law, error) => Some((
+            match law {
+                Some(LawArg::Power) => WearLawForm::Power,
+                Some(LawArg::Linear) => WearLawForm::Linear,
+                None => RECOMMENDED.0,
+            },
+            match error {
+                Some(ErrorArg::Abs) => ErrorMeasure::Absolute,
+                Some(ErrorArg::Rel) => ErrorMeasure::Relative,
+                None => RECOMMENDED.1,
+            },
+        )),
+    };
+    let out = fit_wear_campaign(&a.campaign, only, a.out.as_deref())?;
+    let d = &out.data;
+    for note in d.extrapolation_notes() {
+        eprintln!("note: {note}");
+    }
+    let measured = d
+        .conditions
+        .iter()
+        .filter(|c| c.mu_source == MuSource::Measured)
+        .count();
+    let interpolated = d.conditions.len() - measured;
+    println!(
+        "# Wear-law fit of {} (Eq. 59-62): {} conditions, A = {} mm², rho = {} g/mm³",
+        d.wear_file.display(),
+        d.conditions.len(),
+        d.area_mm2,
+        d.density_g_per_mm3
+    );
+    match &d.friction_file {
+        Some(f) => println!(
+            "# mu: {measured} rows from the mu column, {interpolated} interpolated in {} (bilinear in p, ln v)",
+            f.display()
+        ),
+        None => println!("# mu: all {measured} rows from the mu column of wear.csv"),
+    }
+    println!("# law     error  k_w [mm³/s per (N mm/s)^a_w]  a_w        R² (Eq. 62)  mean error (Eq. 61)");
+    for f in &out.fits {
+        let err = match f.measure {
+            ErrorMeasure::Absolute => format!("{} mm³/s", sig(f.mean_error)),
+            ErrorMeasure::Relative => format!("{:.3} %", 100.0 * f.mean_error),
+        };
+        println!(
+            "# {:<7} {:<6} {:<29.5e} {:<10.5} {:<12.5} {err}",
+            form_name(f.form),
+            measure_name(f.measure),
+            f.k_w,
+            f.a_w,
+            f.r2
+        );
+    }
+    if out.fits.len() > 1 {
+        println!(
+            "# recommended: {} law, {} error (the fit the paper's validation uses, Table 3 column 3)",
+            form_name(out.chosen.form),
+            measure_name(out.chosen.measure)
+        );
+    }
+    print!("{}", out.toml);
+    for f in &out.files {
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 fn run_yeoh(a: &YeohArgs) -> Result<()> {

@@ -1,10 +1,13 @@
 //! `treadwear fit`: data files -> identification stages -> TOML and SVG.
 
-use crate::config::{prony_toml, MaterialFile, YeohParams};
+use crate::config::{
+    prony_toml, CampaignFile, ConfigError, FrictionTable, MaterialFile, WearBasis, WearLawTable,
+    WearTable, YeohParams,
+};
 use crate::error::{Error, Result};
 use crate::identify::{
-    fit_prony, fit_yeoh, MasterPoint, Mode, PronyFit, PronyFitParams, TestPoint, YeohFit,
-    YeohFitParams,
+    fit_prony, fit_wear_law, fit_yeoh, ErrorMeasure, MasterPoint, Mode, PronyFit, PronyFitParams,
+    TestPoint, WearFit, WearLawForm, WearPoint, YeohFit, YeohFitParams,
 };
 use crate::io::{read_csv, OutDir};
 use crate::report::{panels, Plot, Scale, Series, Style, PALETTE};
@@ -336,11 +339,341 @@ fn prony_plot(points: &[MasterPoint], fit: &PronyFit, data: &Path) -> Plot {
 }
 
 /// Five significant digits, plain or in exponent form.
-fn sig(v: f64) -> String {
+pub fn sig(v: f64) -> String {
     if v == 0.0 || (1e-2..1e4).contains(&v.abs()) {
         let d = (4 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
         format!("{v:.d$}")
     } else {
         format!("{v:.4e}")
+    }
+}
+
+/// Where the friction coefficient μ of a wear condition came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MuSource {
+    /// wear.csv's `mu` column (friction measured in the same runs).
+    Measured,
+    /// Interpolated in friction.csv at the condition's (p, v), bilinear in p
+    /// and ln v ([`crate::material::FrictionMap`]); `note` says when (p, v)
+    /// lies outside the measured grid and μ was taken at its edge.
+    Friction { note: Option<String> },
+}
+
+/// One row of wear.csv as a condition of Eq. 59-60.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearCondition {
+    /// 1-based line in wear.csv.
+    pub line: usize,
+    /// Pressure p (MPa).
+    pub pressure_mpa: f64,
+    /// Velocity v (mm/s).
+    pub velocity_mm_s: f64,
+    /// Friction coefficient μ used in Eq. 59.
+    pub mu: f64,
+    /// Where μ came from.
+    pub mu_source: MuSource,
+    /// Ḋ_s,exp (Eq. 59) and V̇_w,exp (Eq. 60) of the whole block.
+    pub point: WearPoint,
+}
+
+/// A campaign's wear characteristic, ready for the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearData {
+    /// The wear.csv read.
+    pub wear_file: PathBuf,
+    /// The friction.csv read, if μ was taken from it for any row.
+    pub friction_file: Option<PathBuf>,
+    /// Block top area A = length x width (mm²).
+    pub area_mm2: f64,
+    /// Rubber density ρ (g/mm³).
+    pub density_g_per_mm3: f64,
+    /// The conditions, in file order.
+    pub conditions: Vec<WearCondition>,
+}
+
+impl WearData {
+    /// The points of Eq. 59-60.
+    pub fn points(&self) -> Vec<WearPoint> {
+        self.conditions.iter().map(|c| c.point).collect()
+    }
+
+    /// The notes of conditions whose (p, v) lies outside friction.csv's grid.
+    pub fn extrapolation_notes(&self) -> Vec<String> {
+        self.conditions
+            .iter()
+            .filter_map(|c| match &c.mu_source {
+                MuSource::Friction { note: Some(n) } => Some(format!(
+                    "{}:{}: μ from friction.csv: {n}",
+                    self.wear_file.display(),
+                    c.line
+                )),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+/// Read what the wear-law fit needs from a campaign folder: `[block]` of
+/// `campaign.toml` (A = length_mm x width_mm, ρ = density_g_per_mm3),
+/// `wear.csv`, and `friction.csv` for the rows without a measured μ.
+///
+/// Only `[block]` of campaign.toml is needed here (the rig and the material
+/// are not read). Each row gives, with Δt = L / v,
+/// Ḋ_s,exp = μ p A v (Eq. 59) and V̇_w,exp = Δm / (ρ Δt) (Eq. 60). Errors
+/// name the file and line: a mass loss ≤ 0 or not a number, a sliding
+/// distance ≤ 0, a μ ≤ 0 or not a number, and a row without μ when the
+/// campaign has no friction.csv.
+pub fn read_wear_data(campaign: &Path) -> Result<WearData> {
+    let toml_file = campaign.join("campaign.toml");
+    let block = CampaignFile::read_block(campaign)?.ok_or_else(|| ConfigError::MissingKey {
+        file: toml_file.clone(),
+        key: "[block]".into(),
+    })?;
+    let need = |key: &str, v: Option<f64>| {
+        v.ok_or_else(|| ConfigError::MissingKey {
+            file: toml_file.clone(),
+            key: key.into(),
+        })
+    };
+    let length = need("block.length_mm", block.length_mm)?;
+    let width = need("block.width_mm", block.width_mm)?;
+    let rho = need("block.density_g_per_mm3", block.density_g_per_mm3)?;
+    let area = length * width;
+    let wear = WearTable::read(&campaign.join("wear.csv"))?;
+    let friction_path = campaign.join("friction.csv");
+    let mut friction: Option<FrictionTable> = None;
+    let mut conditions = Vec::with_capacity(wear.rows.len());
+    for r in &wear.rows {
+        let at = |column: &str, reason: String| Error::csv(&wear.file, r.line, column, reason);
+        if !(r.mass_loss_mg.is_finite() && r.mass_loss_mg > 0.0) {
+            return Err(at(
+                "mass_loss_mg",
+                format!(
+                    "mass loss {} mg: the wear law (Eq. 42) needs a positive mass loss",
+                    r.mass_loss_mg
+                ),
+            ));
+        }
+        if !(r.sliding_distance_mm.is_finite() && r.sliding_distance_mm > 0.0) {
+            return Err(at(
+                "sliding_distance_mm",
+                format!("{} mm must be positive", r.sliding_distance_mm),
+            ));
+        }
+        let (mu, mu_source) = match r.mu {
+            Some(mu) => (mu, MuSource::Measured),
+            None => {
+                if friction.is_none() {
+                    if !friction_path.is_file() {
+                        return Err(at(
+                            "mu",
+                            format!(
+                                "no friction coefficient: this row has no mu and there is no {} to interpolate it from",
+                                friction_path.display()
+                            ),
+                        ));
+                    }
+                    friction = Some(FrictionTable::read(&friction_path)?);
+                }
+                let table = friction.as_ref().expect("read above");
+                let m = table.mu_sp(r.pressure_mpa, r.velocity_mm_s).map_err(|e| {
+                    Error::context(format!("{}:{}", wear.file.display(), r.line), e)
+                })?;
+                (m.mu, MuSource::Friction { note: m.note })
+            }
+        };
+        if !(mu.is_finite() && mu > 0.0) {
+            return Err(at(
+                "mu",
+                format!("friction coefficient {mu} must be positive"),
+            ));
+        }
+        conditions.push(WearCondition {
+            line: r.line,
+            pressure_mpa: r.pressure_mpa,
+            velocity_mm_s: r.velocity_mm_s,
+            mu,
+            mu_source,
+            point: WearPoint::from_test(
+                mu,
+                r.pressure_mpa,
+                area,
+                r.velocity_mm_s,
+                r.sliding_distance_mm,
+                r.mass_loss_mg,
+                rho,
+            ),
+        });
+    }
+    Ok(WearData {
+        wear_file: wear.file.clone(),
+        friction_file: friction.map(|f| f.file),
+        area_mm2: area,
+        density_g_per_mm3: rho,
+        conditions,
+    })
+}
+
+/// The four fits of Table 3, in its column order.
+pub const TABLE_3: [(WearLawForm, ErrorMeasure); 4] = [
+    (WearLawForm::Linear, ErrorMeasure::Absolute),
+    (WearLawForm::Linear, ErrorMeasure::Relative),
+    (WearLawForm::Power, ErrorMeasure::Absolute),
+    (WearLawForm::Power, ErrorMeasure::Relative),
+];
+
+/// The fit recommended for the wear simulation: the linear law with the
+/// relative error, which the paper's validation uses (Table 3, column 3;
+/// Section 3.3).
+pub const RECOMMENDED: (WearLawForm, ErrorMeasure) = (WearLawForm::Linear, ErrorMeasure::Relative);
+
+/// Outcome of [`fit_wear_campaign`].
+#[derive(Debug, Clone)]
+pub struct WearFitOutput {
+    /// The data fitted.
+    pub data: WearData,
+    /// The fits made, in [`TABLE_3`] order.
+    pub fits: Vec<WearFit>,
+    /// The fit written as `[wear]`: the one asked for, else [`RECOMMENDED`].
+    pub chosen: WearFit,
+    /// The `[wear]` table (with comments naming the fit), as printed and
+    /// written to `wear.toml`.
+    pub toml: String,
+    /// Files written (none without an output folder).
+    pub files: Vec<PathBuf>,
+}
+
+/// Identify the wear law (Eq. 42) of a campaign folder (Section 3.2,
+/// Eq. 59-62): all four fits of Table 3 when `only` is `None`, else that
+/// one. With `out`, writes `wear.toml` (the `[wear]` table, readable by
+/// [`crate::config::read_wear_law`]) and `wear_fit.svg` (measured and
+/// fitted abrasion rate over frictional power, as the paper's Fig. 15),
+/// both staged and moved into `out` only when everything succeeded.
+pub fn fit_wear_campaign(
+    campaign: &Path,
+    only: Option<(WearLawForm, ErrorMeasure)>,
+    out: Option<&Path>,
+) -> Result<WearFitOutput> {
+    let data = read_wear_data(campaign)?;
+    let points = data.points();
+    let wanted: Vec<(WearLawForm, ErrorMeasure)> = match only {
+        Some(c) => vec![c],
+        None => TABLE_3.to_vec(),
+    };
+    let mut fits = Vec::with_capacity(wanted.len());
+    for (form, measure) in wanted {
+        let f = fit_wear_law(&points, form, measure)
+            .map_err(|e| Error::context(data.wear_file.display().to_string(), e))?;
+        fits.push(f);
+    }
+    let pick = only.unwrap_or(RECOMMENDED);
+    let chosen = *fits
+        .iter()
+        .find(|f| (f.form, f.measure) == pick)
+        .expect("the chosen fit is among those made");
+    let table = WearLawTable {
+        k_w: chosen.k_w,
+        a_w: chosen.a_w,
+        basis: WearBasis::Block,
+    };
+    let toml = format!(
+        "# {} law, {} error (Eq. 61) fitted to {}: R² = {:.4} (Eq. 62)\n\
+         # k_w in mm³/s per (N mm/s)^a_w (mm²/N for a_w = 1); Ḋ = μ p A v of the whole block, A = {} mm²\n{}",
+        form_name(chosen.form),
+        measure_name(chosen.measure),
+        data.wear_file.display(),
+        chosen.r2,
+        data.area_mm2,
+        table.to_toml()
+    );
+    let mut files = Vec::new();
+    if let Some(out) = out {
+        let dir = OutDir::new(out)?;
+        dir.write("wear.toml", &toml)?;
+        dir.write(
+            "wear_fit.svg",
+            wear_plot(&points, &fits, &data.wear_file).to_svg(760.0, 500.0),
+        )?;
+        let target = dir.commit()?;
+        files = vec![target.join("wear.toml"), target.join("wear_fit.svg")];
+    }
+    Ok(WearFitOutput {
+        data,
+        fits,
+        chosen,
+        toml,
+        files,
+    })
+}
+
+/// `linear` or `power`.
+pub fn form_name(f: WearLawForm) -> &'static str {
+    match f {
+        WearLawForm::Linear => "linear",
+        WearLawForm::Power => "power",
+    }
+}
+
+/// `abs` or `rel`.
+pub fn measure_name(m: ErrorMeasure) -> &'static str {
+    match m {
+        ErrorMeasure::Absolute => "abs",
+        ErrorMeasure::Relative => "rel",
+    }
+}
+
+/// Fig. 15: measured abrasion rate over frictional power (log-log) and the
+/// fitted laws.
+fn wear_plot(points: &[WearPoint], fits: &[WearFit], data: &Path) -> Plot {
+    let dmin = points
+        .iter()
+        .map(|p| p.frictional_power_n_mm_s)
+        .fold(f64::INFINITY, f64::min);
+    let dmax = points
+        .iter()
+        .map(|p| p.frictional_power_n_mm_s)
+        .fold(0.0, f64::max);
+    let ds: Vec<f64> = (0..=100)
+        .map(|k| 10f64.powf(dmin.log10() + (dmax.log10() - dmin.log10()) * k as f64 / 100.0))
+        .collect();
+    let mut series = vec![Series {
+        label: "exp. (Eq. 59-60)".into(),
+        points: points
+            .iter()
+            .map(|p| (p.frictional_power_n_mm_s, p.wear_rate_mm3_s))
+            .collect(),
+        style: Style::Markers,
+        color: "#000000".into(),
+    }];
+    for (i, f) in fits.iter().enumerate() {
+        series.push(Series {
+            label: format!(
+                "{}, {} error: k_w = {}, a_w = {}, R² = {:.3}",
+                form_name(f.form),
+                measure_name(f.measure),
+                sig(f.k_w),
+                sig(f.a_w),
+                f.r2
+            ),
+            points: ds.iter().map(|&d| (d, f.rate(d))).collect(),
+            style: match f.form {
+                WearLawForm::Linear => Style::Line,
+                WearLawForm::Power => Style::Dashed,
+            },
+            color: PALETTE[i % PALETTE.len()].into(),
+        });
+    }
+    Plot {
+        title: format!(
+            "Wear-law fit of {} (Eq. 42, 59-62)",
+            data.file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        ),
+        x_label: "frictional energy rate Ḋ = μ p A v [N mm/s]".into(),
+        y_label: "abrasion rate V̇ [mm³/s]".into(),
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series,
     }
 }
