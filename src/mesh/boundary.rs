@@ -46,9 +46,33 @@ pub fn outline(mesh: &QuadMesh) -> Option<Contour> {
 /// `f` (for counter-clockwise elements, the edge a -> b turned clockwise).
 /// A node of the set with no such face is left out.
 pub fn node_normals(mesh: &QuadMesh, x: &[[f64; 2]], set: &str) -> Vec<(usize, [f64; 2])> {
-    let mut sum: HashMap<usize, [f64; 2]> = HashMap::new();
-    for (e, k) in mesh.face_set(set) {
-        let [a, b] = mesh.face_nodes(e, k);
+    let faces: Vec<[usize; 2]> = mesh
+        .face_set(set)
+        .into_iter()
+        .map(|(e, k)| mesh.face_nodes(e, k))
+        .collect();
+    let nodes = mesh.node_set(set).unwrap_or(&[]);
+    nodes
+        .iter()
+        .zip(averaged_normals(x, &faces, nodes))
+        .filter_map(|(&i, n)| Some((i, n?)))
+        .collect()
+}
+
+/// Unit outward normals of `nodes` in the configuration `x`, averaged over
+/// the given boundary faces (Eq. 51, as [`node_normals`] but for any node
+/// list and face list, so a caller that keeps its faces can skip the
+/// boundary search): `n_i = sum_f n_f / |sum_f n_f|` over the faces `f =
+/// [a, b]` (counter-clockwise, a -> b) that contain node `i`, `n_f` the edge
+/// a -> b turned clockwise and normalised. `None` for a node on no face of
+/// non-zero length, or where the face normals cancel.
+pub fn averaged_normals(
+    x: &[[f64; 2]],
+    faces: &[[usize; 2]],
+    nodes: &[usize],
+) -> Vec<Option<[f64; 2]>> {
+    let mut sum: HashMap<usize, [f64; 2]> = nodes.iter().map(|&i| (i, [0.0; 2])).collect();
+    for &[a, b] in faces {
         let t = [x[b][0] - x[a][0], x[b][1] - x[a][1]];
         let l = t[0].hypot(t[1]);
         if l.is_nan() || l <= 0.0 {
@@ -56,18 +80,18 @@ pub fn node_normals(mesh: &QuadMesh, x: &[[f64; 2]], set: &str) -> Vec<(usize, [
         }
         let n = [t[1] / l, -t[0] / l];
         for node in [a, b] {
-            let s = sum.entry(node).or_insert([0.0; 2]);
-            s[0] += n[0];
-            s[1] += n[1];
+            if let Some(s) = sum.get_mut(&node) {
+                s[0] += n[0];
+                s[1] += n[1];
+            }
         }
     }
-    mesh.node_set(set)
-        .unwrap_or(&[])
+    nodes
         .iter()
-        .filter_map(|&i| {
-            let s = sum.get(&i)?;
+        .map(|i| {
+            let s = sum[i];
             let l = s[0].hypot(s[1]);
-            (l > 0.0).then(|| (i, [s[0] / l, s[1] / l]))
+            (l > 0.0).then(|| [s[0] / l, s[1] / l])
         })
         .collect()
 }

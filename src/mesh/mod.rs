@@ -15,7 +15,7 @@ mod smooth;
 mod stage;
 mod structured;
 
-pub use boundary::{boundary_nodes, node_normals, outline};
+pub use boundary::{averaged_normals, boundary_nodes, node_normals, outline};
 pub use error::MeshError;
 pub use export::{
     read_inp, read_inp_hex, write_inp, write_inp_hex, write_msh, write_msh_hex, write_vtu,
