@@ -126,15 +126,15 @@ mod tests {
         assert!(!point_in_polygon([0.0, 0.0], &[]));
     }
 
-    /// A square is simple; a bow tie crosses itself between its edges 0 and
-    /// 2; a spike folding back onto its own edge is caught as adjacent edges
+    /// A square is simple; a bow tie crosses itself between its diagonal edges
+    /// 1 and 3; a spike folding back onto its own edge is caught as adjacent edges
     /// overlapping; a touching vertex counts.
     #[test]
     fn self_intersection() {
         let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         assert_eq!(first_self_intersection(&sq), None);
         let bow = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
-        assert_eq!(first_self_intersection(&bow), Some((0, 2)));
+        assert_eq!(first_self_intersection(&bow), Some((1, 3)));
         let spike = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         assert_eq!(first_self_intersection(&spike), Some((0, 1)));
         // Vertex 4 touches edge 0 (from [0,0] to [2,0]) at [1, 0].
