@@ -12,6 +12,7 @@ mod mesh;
 mod photos;
 mod samples;
 mod simulate;
+mod wear;
 
 /// treadwear: photos and friction-tester data to a calibrated tread-block wear simulation.
 #[derive(Debug, Parser)]
@@ -40,6 +41,8 @@ pub enum Command {
     Fit(Choice<fit::What>),
     /// Finite element simulation of the five test steps.
     Simulate(simulate::Args),
+    /// The multi-run wear test of one test folder (re-meshing or adaptive meshing).
+    Wear(wear::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
     Bench(Choice<bench::What>),
 }
@@ -85,6 +88,7 @@ pub fn main() -> i32 {
         Command::Mesh(a) => mesh::run(a),
         Command::Fit(a) => fit::run(&a.what),
         Command::Simulate(a) => simulate::run(a),
+        Command::Wear(a) => wear::run(a),
         Command::Bench(a) => bench::run(&a.what),
     };
     match result {

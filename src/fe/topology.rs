@@ -206,9 +206,24 @@ impl Topology {
     /// coordinate s = x − x_s (Eq. 48) is shifted by the same amount and the
     /// move does not count as slip in the next increment. Multipliers and
     /// the elastic slip of the bilinear law (Eq. 45) are kept.
+    ///
+    /// The counter surface's height y_s is shifted by the normal-force
+    /// weighted mean y-move of the nodes in contact, so that the next
+    /// increment starts in contact when the move is a wear of the contact
+    /// surface (under force control a start with every node lifted off has
+    /// a singular tangent). y_s is an unknown under force control, so only
+    /// Newton's start changes, not the converged answer.
     pub fn carry_contact_over(&self, state: &mut State, delta: &[[f64; 2]]) {
+        let (mut w, mut dy) = (0.0, 0.0);
         for (c, st) in self.candidates.iter().zip(state.contact.iter_mut()) {
             st.s += delta[c.node][0];
+            if st.lambda > 0.0 {
+                w += st.lambda;
+                dy += st.lambda * delta[c.node][1];
+            }
+        }
+        if w > 0.0 {
+            state.ys += dy / w;
         }
     }
 }

@@ -8,3 +8,4 @@ pub mod fit;
 pub mod mesh;
 pub mod photos;
 pub mod samples;
+pub mod wear;
