@@ -20,7 +20,7 @@ fn run(mesh: &QuadMesh) -> (f64, Simulation) {
         pressure_mpa: P,
         velocity_mm_s: 100.0,
         area_mm: model.top_length(),
-        lift_mm: 1.0,
+        contact_preload: treadwear::config::defaults::CONTACT_PRELOAD,
         contact_dt_s: 1e-2,
         loading_dt_s: 1.0,
         acceleration_mm_s2: 49050.0,

@@ -14,7 +14,7 @@ fn program(p: f64, v: f64, l: f64, mu_sp: f64) -> TestProgram {
         pressure_mpa: p,
         velocity_mm_s: v,
         area_mm: l,
-        lift_mm: 1.0,
+        contact_preload: treadwear::config::defaults::CONTACT_PRELOAD,
         contact_dt_s: 1e-2,
         loading_dt_s: 1.0,
         acceleration_mm_s2: 49050.0,

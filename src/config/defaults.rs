@@ -23,8 +23,16 @@ pub const RIG: Rig = Rig {
     aluminium_track_mm: 100.0,
 };
 
-/// Table 4: the counter surface starts this far (mm) below the block.
-pub const CONTACT_LIFT_MM: f64 = 1.0;
+/// Step 1 (contact) of Table 4 as a force-controlled approach: the counter
+/// surface, starting in touch with the block's lowest node, is pressed on
+/// with a force that ramps from 0 to this fraction of the target p·A, so
+/// that it is in contact without loading the block. Table 4 writes the step
+/// as a lift u_v = 1 mm "to ensure contact"; as a displacement from touch
+/// that lift overloaded the block to 3.6-11.6 x p·A before Step 2 unloaded
+/// it, and the viscoelastic memory of the overload stayed in the loading
+/// (see `fe::steps`). 2 %: a small fraction that puts the lowest nodes in
+/// contact and leaves Step 2 to apply the load.
+pub const CONTACT_PRELOAD: f64 = 0.02;
 /// Table 4: time step of the contact step (s).
 pub const CONTACT_DT_S: f64 = 1.0e-2;
 /// Table 4: duration of the loading step (s).
@@ -43,7 +51,7 @@ pub fn program(rig: &Rig, pressure_mpa: f64, velocity_mm_s: f64, mu_sp: f64) -> 
         pressure_mpa,
         velocity_mm_s,
         area_mm: 0.0,
-        lift_mm: CONTACT_LIFT_MM,
+        contact_preload: CONTACT_PRELOAD,
         contact_dt_s: CONTACT_DT_S,
         loading_dt_s: LOADING_DT_S,
         acceleration_mm_s2: rig.acceleration_mm_s2,

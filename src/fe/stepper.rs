@@ -126,6 +126,11 @@ impl<'s> Stepper<'s> {
     /// Starting iterate: the committed state, or (with the predictor) its
     /// linear extrapolation from the previous converged increment, scaled by
     /// Δt/Δt_prev capped at 2. Returns whether it was extrapolated.
+    ///
+    /// Under load control from a state that carries no contact force (Step 1,
+    /// the surface just touching), the surface starts at the penetration
+    /// F / k_i of the lowest candidate i instead: at zero force no node is
+    /// active and the tangent of ΣN = F in y_s is zero.
     fn predict(&self, base: &State, loads: &Loads, prev: Option<&Predictor>) -> (Iterate, bool) {
         let mut it = Iterate {
             u: base.u.clone(),
@@ -134,6 +139,22 @@ impl<'s> Stepper<'s> {
                 Control::Force(_) => base.ys,
             },
         };
+        if let Control::Force(f) = loads.control {
+            let carried: f64 = base.contact.iter().map(|c| c.lambda).sum();
+            if carried <= 0.0 && f > 0.0 {
+                let sys = &self.system;
+                let lowest = (0..sys.topology.candidates.len())
+                    .map(|i| {
+                        let n = sys.topology.candidates[i].node;
+                        (i, sys.reference.nodes[n][1] + base.u[2 * n + 1])
+                    })
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                if let Some((i, y)) = lowest {
+                    it.ys = y + f / sys.reference.penalty[i];
+                    return (it, false);
+                }
+            }
+        }
         let prev = prev.filter(|p| self.system.params.predictor && p.dt_s > 0.0);
         let Some(p) = prev else {
             return (it, false);
@@ -150,7 +171,7 @@ impl<'s> Stepper<'s> {
 
     /// Warm start of the multipliers from the last converged increment; under
     /// load control they are scaled by the change of the applied force, so
-    /// that a large load change (Step 2 unloads from the Step-1 reaction)
+    /// that a large load change (Step 2 ramps from the Step-1 preload to p·A)
     /// does not start from multipliers that pull the surface open.
     fn warm_multipliers(&self, base: &State, loads: &Loads) -> Vec<(f64, f64)> {
         let scale = match loads.control {

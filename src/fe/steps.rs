@@ -14,14 +14,26 @@
 //! our photos and meshes usually have it at min x, so there d = +1.
 //!
 //! Choices where Table 4 leaves room (stated and tested):
-//! * Step 1 (contact): the counter surface starts touching the lowest bottom
-//!   node and is lifted by u_v = 1 mm in Δt = 10⁻² s (displacement control).
-//!   Starting in touch (rather than 1 mm away) makes Step 2's load control
-//!   well posed from its first increment.
-//! * Step 2 (loading): the vertical force is ramped linearly from the reaction
-//!   at the end of Step 1 to F = p·A (A = top length, per mm of width) in 1 s;
-//!   from then on the surface's height is an unknown with ΣN = F as its
-//!   equation (load control), held in Steps 3-5.
+//! * Step 1 (contact): Table 4 "counter surface is lifted to ensure contact
+//!   between rubber block and bottom rigid surface", Δt = 10⁻² s, u_v = 1 mm.
+//!   We read it as *bringing the surface into contact*, not as loading the
+//!   block: the surface starts touching the lowest candidate node and is
+//!   pressed on under force control, the vertical force ramping from 0 to a
+//!   small preload F₁ = `contact_preload`·p·A (default 2 %,
+//!   [`crate::config::defaults::CONTACT_PRELOAD`]) in Δt = 10⁻² s; the lift
+//!   it takes is an outcome, not an input. The earlier reading, a 1 mm lift
+//!   from touch under displacement control, pressed the 30 x 11.245 mm block
+//!   to F_N = 3.6-3.9 x p·A at p = 1.2 MPa and 11-12 x at p = 0.4 MPa
+//!   before Step 2 unloaded it (`tests/fe_loading.rs` before this change),
+//!   and the viscoelastic memory of that overload (Eq. 13) added ~28 % to
+//!   the end-of-loading compression. In the paper the surface starts 1 mm
+//!   away and the lift closes the gap ("to improve the convergence"), which
+//!   is a contact search that our start in touch makes unnecessary.
+//!   `tests/fe_loading.rs` checks F_N ≤ 1.05 p·A throughout Steps 1-2.
+//! * Step 2 (loading): the vertical force is ramped linearly from the
+//!   preload at the end of Step 1 to F = p·A (A = top length, per mm of
+//!   width) in 1 s; the surface's height is an unknown with ΣN = F as its
+//!   equation (load control) from Step 1 on, held in Steps 3-5.
 //! * Steps 1-2 are frictionless (μ = 0, the ramp of Step 3 starts at 0).
 //! * The change from μ_alu to μ_sp at the start of Step 5, instantaneous in
 //!   Table 4, is spread linearly over the first `mu_transition_mm` of sliding
@@ -34,7 +46,8 @@
 pub enum Vertical {
     /// Surface height y_s moves linearly by `lift` mm (relative to the step start).
     Lift { lift_mm: f64 },
-    /// Vertical force ramps linearly from the step-start reaction to `to` (N per mm).
+    /// Vertical force ramps linearly from the step-start reaction to `to` (N per mm)
+    /// (Steps 1 and 2 of Table 4).
     ForceRamp { to_n: f64 },
     /// Vertical force held at `n` (N per mm).
     Force { n: f64 },
@@ -88,8 +101,8 @@ pub struct TestProgram {
     pub velocity_mm_s: f64,
     /// Loaded area A: in 2D the top length (mm; forces per mm of width).
     pub area_mm: f64,
-    /// Lift of Step 1 (mm).
-    pub lift_mm: f64,
+    /// Preload of Step 1 as a fraction of p·A (the force its ramp ends at).
+    pub contact_preload: f64,
     /// Duration of Step 1 (s).
     pub contact_dt_s: f64,
     /// Duration of Step 2 (s).
@@ -143,16 +156,11 @@ impl TestProgram {
         };
         let mut s = vec![
             Step {
-                name: STEP_NAMES[0].into(),
-                duration_s: self.contact_dt_s,
-                vertical: Vertical::Lift {
-                    lift_mm: self.lift_mm,
+                vertical: Vertical::ForceRamp {
+                    to_n: self.contact_preload * f,
                 },
-                v0_mm_s: 0.0,
-                a_mm_s2: 0.0,
-                mu: (0.0, 0.0),
-                mu_ramp_s: 0.0,
                 first_increment: 0.25,
+                ..under_load(0, self.contact_dt_s, 0.0, 0.0)
             },
             Step {
                 vertical: Vertical::ForceRamp { to_n: f },
