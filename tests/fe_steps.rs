@@ -1,8 +1,12 @@
-//! The five steps of Table 4 on the paper's rubber (`Viscoelastic::paper()`),
-//! unworn 25 x 9 block of Fig. 12a at p = 1.2 MPa, v = 100 mm/s, μ_sp = 1.0.
-//! One run is shared by the tests below.
+//! The five steps of Table 4 on the paper's rubber (`Viscoelastic::paper()`)
+//! at p = 1.2 MPa, v = 100 mm/s, μ_sp = 1.0: the unworn 25 x 9 block of
+//! Fig. 12a, which folds at its leading edge, and the pre-conditioned 32 x 8
+//! block (`bench::fe::preconditioned_mesh`), which completes and carries the
+//! sliding checks. One run of each is shared by the tests below.
 
 use std::sync::OnceLock;
+use treadwear::bench::fe::preconditioned_mesh;
+use treadwear::fe::FeError;
 use treadwear::fe::{Model, Params, Simulation, Solver, TestProgram};
 use treadwear::material::Viscoelastic;
 use treadwear::mesh::QuadMesh;
@@ -31,68 +35,81 @@ fn mesh() -> &'static QuadMesh {
     M.get_or_init(|| QuadMesh::rectangle(30.0, 11.245, 25, 9))
 }
 
-fn unworn_run() -> &'static Simulation {
-    static S: OnceLock<Simulation> = OnceLock::new();
-    S.get_or_init(|| {
-        let mat = Viscoelastic::paper();
-        let model = Model::block(mesh(), &mat).unwrap();
-        let solver = Solver::new(&model, Params::default()).unwrap();
-        let steps = program(1.2, 100.0, model.top_length(), MU_SP).steps();
-        solver.run(&steps, solver.initial_state(), &mut |_, _| {})
-    })
+fn run(mesh: &QuadMesh) -> Simulation {
+    let mat = Viscoelastic::paper();
+    let model = Model::block(mesh, &mat).unwrap();
+    let solver = Solver::new(&model, Params::default()).unwrap();
+    let steps = program(1.2, 100.0, model.top_length(), MU_SP).steps();
+    solver.run(&steps, solver.initial_state(), &mut |_, _| {})
 }
 
-/// Fig. 17a: the unworn block's leading edge folded in the paper's commercial
-/// code and aborted it. Here every free node is a contact candidate, so the
-/// side face that the sand paper reaches first (the `leading` set, min x for
-/// `QuadMesh::rectangle`: the counter surface moves in +x) rolls onto the
-/// counter surface and the run completes.
-/// Expected: all five steps complete, and at least one side node above the
-/// bottom corner carries normal force at the end (side contact happened).
-/// If the run fails, the error must name an element or a step and time.
+fn unworn_run() -> &'static Simulation {
+    static S: OnceLock<Simulation> = OnceLock::new();
+    S.get_or_init(|| run(mesh()))
+}
+
+fn preconditioned() -> &'static QuadMesh {
+    static M: OnceLock<QuadMesh> = OnceLock::new();
+    M.get_or_init(|| preconditioned_mesh(32, 8).unwrap())
+}
+
+fn preconditioned_run() -> &'static Simulation {
+    static S: OnceLock<Simulation> = OnceLock::new();
+    S.get_or_init(|| run(preconditioned()))
+}
+
+/// Fig. 17a: "the leading edge of the unworn block folds immediately at the
+/// beginning of the sliding step, which causes the simulation to abort".
+/// The solver has no self-contact; it checks every converged increment for
+/// a self-crossing boundary and for non-positive corner Jacobians and stops
+/// with a typed error. Expected: Steps 1-3 complete, the run fails in a
+/// sliding step with `BoundaryFold` or `FoldedCorner`, the folding edge or
+/// element has a node on the `leading` face or the bottom within 3 mm of
+/// it, and the message names the step and the time.
 #[test]
-fn unworn_25x9_block_completes_five_steps_with_side_contact() {
+fn unworn_25x9_block_folds_at_its_leading_edge_and_stops_with_a_fold_error() {
     let sim = unworn_run();
-    if let Some(e) = &sim.failure {
-        let msg = e.to_string();
-        assert!(msg.contains("element") || msg.contains("step"), "{msg}");
-        panic!("unworn block stopped: {msg}");
-    }
-    assert_eq!(sim.steps.len(), 5);
-    assert!(sim.steps.iter().all(|s| s.completed));
-    let m = mesh();
-    let side: Vec<usize> = m
-        .node_set("trailing")
-        .unwrap()
-        .iter()
-        .chain(m.node_set("leading").unwrap())
-        .copied()
-        .filter(|n| !m.node_set("bottom").unwrap().contains(n))
-        .collect();
-    let last = sim.history.increments.last().unwrap();
-    let side_contact: Vec<(usize, f64)> = last
-        .nodes
-        .iter()
-        .filter(|r| side.contains(&r.node) && r.normal_force_n > 0.0)
-        .map(|r| (r.node, r.normal_force_n))
-        .collect();
-    println!("side nodes in contact at the end: {side_contact:?}");
     for s in &sim.steps {
         println!(
-            "{:<22} increments {:>4} Newton {:>5} F_N {:.4} F_T {:.4}",
-            s.name, s.increments, s.newton_iterations, s.normal_force_n, s.tangential_force_n
+            "{:<22} increments {:>4} Newton {:>5} F_N {:.4} F_T {:.4} completed {}",
+            s.name,
+            s.increments,
+            s.newton_iterations,
+            s.normal_force_n,
+            s.tangential_force_n,
+            s.completed
         );
     }
-    assert!(!side_contact.is_empty(), "no side node came into contact");
+    let e = sim.failure.as_ref().expect("the unworn block must fold");
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(sim.steps[..3].iter().all(|s| s.completed));
+    let last = sim.steps.last().unwrap();
+    assert!(!last.completed);
+    assert!(msg.contains(&format!("step '{}'", last.name)) && msg.contains("t = "));
+    let nodes: Vec<usize> = match e {
+        FeError::BoundaryFold { edge_a, edge_b, .. } => {
+            edge_a.iter().chain(edge_b).copied().collect()
+        }
+        FeError::FoldedCorner { nodes, .. } => nodes.clone(),
+        other => panic!("not a fold error: {other:?}"),
+    };
+    let m = mesh();
     let lead = m.node_set("leading").unwrap();
+    let x_lead = lead
+        .iter()
+        .map(|&n| m.nodes[n][0])
+        .fold(f64::INFINITY, f64::min);
     assert!(
-        side_contact.iter().all(|(n, _)| lead.contains(n)),
-        "side contact off the leading face: {side_contact:?}"
+        nodes
+            .iter()
+            .any(|&n| lead.contains(&n) || (m.nodes[n][0] - x_lead).abs() < 3.0),
+        "fold away from the leading edge: {nodes:?}"
     );
 }
 
-/// Goal: the sliding direction and the friction moment. The rectangle's
-/// `leading` set is at min x, so the counter surface moves in +x (d = +1)
+/// Goal: the sliding direction and the friction moment, on the
+/// pre-conditioned block. Its `leading` set is at min x, so the counter surface moves in +x (d = +1)
 /// and in sliding the friction force on the block points the same way
 /// (Σ T_i > 0, the surface drags the bottom along). With the glued top, this
 /// force makes a moment that the contact pressure balances by pressing the
@@ -104,10 +121,10 @@ fn unworn_25x9_block_completes_five_steps_with_side_contact() {
 /// force lies within those 3 mm of the leading end.
 #[test]
 fn friction_moment_raises_the_pressure_at_the_leading_edge() {
-    let sim = unworn_run();
+    let sim = preconditioned_run();
     assert!(sim.failure.is_none(), "{:?}", sim.failure);
     assert_eq!(sim.sliding_direction, 1.0);
-    let m = mesh();
+    let m = preconditioned();
     let x_ref = |n: usize| m.nodes[n][0];
     let t_end = sim.state.time_s;
     let mut n_checked = 0usize;
@@ -148,10 +165,21 @@ fn friction_moment_raises_the_pressure_at_the_leading_edge() {
 
 /// Steady sliding: over the last 10 % of the abrasive track the effective
 /// friction F_T/F_N equals μ_sp (Coulomb, all contact nodes sliding) within
-/// 1 % (acceptance criterion of the issue), and F_N equals p·A to 1e-6.
+/// 1 % (acceptance criterion of the issue), and F_N equals p·A to 1e-6
+/// (A the top length of the pre-conditioned block).
 #[test]
 fn steady_sliding_friction_force_equals_mu_times_normal_force() {
-    let sim = unworn_run();
+    let sim = preconditioned_run();
+    let m = preconditioned();
+    let xs: Vec<f64> = m
+        .node_set("top")
+        .unwrap()
+        .iter()
+        .map(|&n| m.nodes[n][0])
+        .collect();
+    let top = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let target = 1.2 * top;
     assert!(sim.failure.is_none(), "{:?}", sim.failure);
     let t_end = sim.state.time_s;
     let t_sp = 200.0 / 100.0;
@@ -165,7 +193,7 @@ fn steady_sliding_friction_force_equals_mu_times_normal_force() {
     for inc in last {
         println!("t = {:.4}: F_T/F_N = {:.6}", inc.time_s, inc.effective_mu);
         assert!((inc.effective_mu - MU_SP).abs() < 0.01 * MU_SP);
-        assert!((inc.normal_force_n - 1.2 * 30.0).abs() < 1e-6 * 36.0);
+        assert!((inc.normal_force_n - target).abs() < 1e-6 * target);
     }
 }
 
@@ -175,7 +203,7 @@ fn steady_sliding_friction_force_equals_mu_times_normal_force() {
 /// state (no more elastic or viscous work into the block). Tolerance 0.5 %.
 #[test]
 fn frictional_dissipation_equals_work_of_friction_force_in_steady_sliding() {
-    let sim = unworn_run();
+    let sim = preconditioned_run();
     assert!(sim.failure.is_none(), "{:?}", sim.failure);
     let incs = &sim.history.increments;
     let t_end = sim.state.time_s;
@@ -200,4 +228,56 @@ fn frictional_dissipation_equals_work_of_friction_force_in_steady_sliding() {
     );
     assert!(w > 0.0);
     assert!((d_nodes - w).abs() < 5e-3 * w, "{d_nodes} vs {w}");
+}
+
+/// Eq. 50: `area_ref_mm` is each contact candidate's fixed reference
+/// tributary length A0, half of every boundary edge to an adjacent
+/// candidate. By hand on the L x H = 30 x 11.245 mm rectangle with nx x ny =
+/// 25 x 9 elements (dx = L/nx, dy = H/ny; candidates: the `free` set, the
+/// bottom and both sides without the glued top corners): a bottom node
+/// between two bottom nodes has A0 = dx, a bottom corner dx/2 + dy/2 (one
+/// bottom and one side edge), a side node between two side candidates dy,
+/// the side node below a top corner dy/2 (its edge to the glued corner is
+/// not between two candidates). Expected at every converged increment of
+/// the unworn run (whose leading side rolls into contact, so the contact
+/// zone's edge moves): these values to 1e-12 mm, whatever the contact.
+#[test]
+fn area_ref_is_the_fixed_reference_tributary_length_a0() {
+    let sim = unworn_run();
+    let m = mesh();
+    let (dx, dy) = (30.0 / 25.0, 11.245 / 9.0);
+    let bottom = m.node_set("bottom").unwrap();
+    let y_top = m
+        .nodes
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let a0 = |n: usize| -> f64 {
+        let [x, y] = m.nodes[n];
+        let corner_x = x.abs() < 1e-9 || (x - 30.0).abs() < 1e-9;
+        if bottom.contains(&n) {
+            if corner_x {
+                0.5 * dx + 0.5 * dy
+            } else {
+                dx
+            }
+        } else if (y - (y_top - dy)).abs() < 1e-9 {
+            0.5 * dy
+        } else {
+            dy
+        }
+    };
+    assert!(!sim.history.increments.is_empty());
+    let mut worst: f64 = 0.0;
+    for inc in &sim.history.increments {
+        assert_eq!(inc.nodes.len(), 26 + 2 * 8);
+        for r in &inc.nodes {
+            worst = worst.max((r.area_ref_mm - a0(r.node)).abs());
+        }
+    }
+    println!(
+        "largest |A0 - hand value| over {} increments: {worst:.2e} mm",
+        sim.history.increments.len()
+    );
+    assert!(worst < 1e-12, "{worst}");
 }

@@ -47,7 +47,7 @@ pub struct Args {
 
 /// Median and minimum wall time (s) of `repeat` runs of this executable
 /// with `args`, each a whole process as a user runs it.
-fn process_wall(args: &[String], repeat: usize) -> Result<(f64, f64)> {
+fn process_wall(args: &[String], repeat: usize) -> Result<(f64, f64, Option<String>)> {
     let exe = std::env::current_exe().map_err(|e| {
         Error::stage(
             "bench fe",
@@ -55,6 +55,7 @@ fn process_wall(args: &[String], repeat: usize) -> Result<(f64, f64)> {
         )
     })?;
     let mut walls = Vec::new();
+    let mut failed = None;
     for _ in 0..repeat.max(1) {
         let t = std::time::Instant::now();
         let out = std::process::Command::new(&exe)
@@ -63,18 +64,18 @@ fn process_wall(args: &[String], repeat: usize) -> Result<(f64, f64)> {
             .map_err(|e| Error::stage("bench fe", format!("cannot run {}: {e}", exe.display())))?;
         walls.push(t.elapsed().as_secs_f64());
         if !out.status.success() {
-            return Err(Error::stage(
-                "bench fe",
-                format!(
-                    "`treadwear {}` failed: {}",
-                    args.join(" "),
-                    String::from_utf8_lossy(&out.stderr).trim()
-                ),
+            // A run that stops early (exit 2, everything written up to the
+            // last converged increment) is timed all the same; the caller
+            // checks that its own run of the mesh failed too.
+            failed = Some(format!(
+                "`treadwear {}` failed: {}",
+                args.join(" "),
+                String::from_utf8_lossy(&out.stderr).trim()
             ));
         }
     }
     walls.sort_by(f64::total_cmp);
-    Ok((walls[walls.len() / 2], walls[0]))
+    Ok((walls[walls.len() / 2], walls[0], failed))
 }
 
 /// Wall time per call (s) of `f`, called until `min_s` has passed (at least
@@ -290,10 +291,17 @@ pub fn run(args: &Args) -> Result<()> {
         if campaign.is_some() {
             cmd.extend(["--campaign".into(), args.campaign.display().to_string()]);
         }
-        let (process_s, _) = process_wall(&cmd, args.repeat)?;
+        let (process_s, _, process_failed) = process_wall(&cmd, args.repeat)?;
         let r = five_steps(mesh, 1.2, 100.0, mu12, mu_alu)?;
+        if let (Some(f), true) = (&process_failed, r.completed) {
+            return Err(Error::stage("bench fe", f.clone()));
+        }
         direction_rows.push((
-            name.clone(),
+            if r.completed {
+                name.clone()
+            } else {
+                format!("{name} (failed)")
+            },
             mesh.clone(),
             r.sliding_direction,
             r.leading_end_force_n,
@@ -346,7 +354,7 @@ pub fn run(args: &Args) -> Result<()> {
             speed
         );
         if let Some(f) = &r.failure {
-            println!("    {name}: {f}");
+            println!("    {name} failed: {f}");
         }
     }
     // The leading edge: the counter surface moves from the node set `leading`
@@ -364,7 +372,7 @@ pub fn run(args: &Args) -> Result<()> {
         r.bottom_contact,
     ));
     println!(
-        "\nleading edge (node set `leading`; the counter surface moves from it), end of the abrasive track, p = 1.2, v = 100:"
+        "\nleading edge (node set `leading`; the counter surface moves from it), end of the abrasive track (of the last converged increment for a failed run), p = 1.2, v = 100:"
     );
     println!(
         "{:<33} {:>7} {:>7} | {:>13} {:>13} | {:>10}",

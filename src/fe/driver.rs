@@ -3,10 +3,15 @@
 //! the committed state with a smaller Δt (cut-back) down to the smallest
 //! allowed size. After every converged increment the caller's [`Observer`]
 //! sees its record and the committed state, and may move the reference
-//! configuration or stop the run. The driver keeps no per-increment history.
+//! configuration or stop the run. Before that, every converged increment is
+//! checked for fold-through (`fold`: the deformed boundary crossing
+//! itself, a corner Jacobian turning negative); a folded increment is not
+//! committed and the run fails with [`FeError::BoundaryFold`] or
+//! [`FeError::FoldedCorner`]. The driver keeps no per-increment history.
 
 use super::cursor::{Cursor, Predictor};
 use super::error::FeError;
+use super::fold::{self, Fold};
 use super::observer::{Action, Observer};
 use super::reference::Reference;
 use super::solver::Solver;
@@ -49,7 +54,9 @@ pub enum RunStatus {
     Completed,
     /// The observer stopped the run.
     Stopped,
-    /// An increment failed at the smallest size, or a reference move inverted an element.
+    /// An increment failed at the smallest size, a converged one folded the
+    /// block (boundary crossing, corner Jacobian), or a reference move
+    /// inverted an element.
     Failed,
 }
 
@@ -193,6 +200,12 @@ impl<'a> Solver<'a> {
                     continue;
                 }
             };
+            // Fold-through (boundary crossing, corner Jacobian): the
+            // converged state is not committed and the run stops.
+            if let Some(f) = fold::first_fold(self.topology(), &reference.nodes, &inc.state.u) {
+                let e = self.fold_error(f, step, inc.state.time_s);
+                return (increments, newton, Some(StepEnd::Failed(e)));
+            }
             cursor.tau_s = tau;
             increments += 1;
             cursor.normal_force_n = inc.record.normal_force_n;
@@ -227,6 +240,31 @@ impl<'a> Solver<'a> {
             }
         }
         (increments, newton, None)
+    }
+
+    /// The error of a converged increment at `time_s` that folds the block.
+    fn fold_error(&self, f: Fold, step: &Step, time_s: f64) -> FeError {
+        let step = step.name.clone();
+        match f {
+            Fold::Crossing { a, b } => FeError::BoundaryFold {
+                step,
+                time_s,
+                edge_a: a,
+                edge_b: b,
+            },
+            Fold::Corner {
+                element,
+                node,
+                det_j,
+            } => FeError::FoldedCorner {
+                step,
+                time_s,
+                element,
+                node,
+                det_j,
+                nodes: self.topology().elements[element].to_vec(),
+            },
+        }
     }
 
     /// The error of an increment that failed at the smallest size `dt_s`.

@@ -32,6 +32,29 @@ pub enum FeError {
         det_f: f64,
         nodes: Vec<usize>,
     },
+    /// The deformed boundary crosses itself in a converged increment: the
+    /// block folds through itself (there is no self-contact), a state the
+    /// run does not continue from (Sec. 3.3.1, Fig. 17a: the paper's code
+    /// aborted the unworn block there). Edges as node ids (0-based).
+    #[error("step '{step}', t = {time_s:.6e} s: the deformed boundary crosses itself: boundary edge {edge_a:?} meets boundary edge {edge_b:?} (node ids, 0-based); the block folds through itself there and has no self-contact, so the run stops at the last increment before")]
+    BoundaryFold {
+        step: String,
+        time_s: f64,
+        edge_a: [usize; 2],
+        edge_b: [usize; 2],
+    },
+    /// A corner Jacobian of an element became non-positive in a converged
+    /// increment (positive in the reference), although det F is positive
+    /// at its Gauss points: the element folds at that corner.
+    #[error("step '{step}', t = {time_s:.6e} s: element {element} folds at its corner node {node} (corner Jacobian {det_j:.3e} mm², positive in the reference; nodes {nodes:?}); the run stops at the last increment before")]
+    FoldedCorner {
+        step: String,
+        time_s: f64,
+        element: usize,
+        node: usize,
+        det_j: f64,
+        nodes: Vec<usize>,
+    },
     /// The mesh has no contact candidate nodes.
     #[error("mesh has no contact set: node set '{set}' is missing or empty (the solver needs the free boundary nodes as contact candidates)")]
     NoContactSet { set: String },

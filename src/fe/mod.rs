@@ -15,6 +15,8 @@
 //! * [`observer`]: the caller's hook after every converged increment.
 //! * [`cursor`]: where a run stands in its steps (to resume it).
 //! * [`driver`]: the increment loop with cut-back over the steps.
+//! * `fold`: the fold-through check of every converged increment (boundary
+//!   self-intersection, corner Jacobians).
 //! * [`solver`]: the solver of one model and the collecting entry point `run`.
 //! * [`state`]: committed state and the per-increment contact output.
 
@@ -25,6 +27,7 @@ pub mod cursor;
 pub mod driver;
 pub mod element;
 pub mod error;
+mod fold;
 pub mod kernels;
 pub mod model;
 pub mod observer;

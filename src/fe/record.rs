@@ -1,6 +1,6 @@
 //! Contact post-processing of a converged increment: the committed contact
 //! state of every candidate and the increment's [`IncrementRecord`] (nodal
-//! forces, tributary lengths in contact, pressures, tractions, slip
+//! forces, fixed tributary lengths A0 (Eq. 50) and contact areas, pressures, tractions, slip
 //! increments Δg_T of Eq. 48, totals F_N and F_T), the input of the wear
 //! stage's frictional energy (Eq. 47).
 
@@ -108,13 +108,15 @@ pub(crate) fn converged(
     (state, record)
 }
 
-/// Per-candidate records. The nodal area of a candidate is the tributary
-/// length of its boundary edges whose both end nodes carry normal force, or
-/// of all its candidate edges if none does, in the reference (A_ref) and the
-/// current (A_cur) configuration; pressure N/A_cur, traction T/A_cur.
+/// Per-candidate records. `area_ref_mm` is the node's fixed reference
+/// tributary length A0_i of Eq. 50 ([`super::Reference::a0_mm`]: half of
+/// every boundary edge to an adjacent candidate, reference coordinates,
+/// independent of the contact state). `area_cur_mm` is the contact area of
+/// the current configuration: the half lengths of the node's boundary edges
+/// whose both end nodes carry normal force, or of all its candidate edges
+/// if none does; pressure N/A_cur, traction T/A_cur.
 fn node_records(sys: &System, forces: &[NodeForces]) -> Vec<ContactNodeRecord> {
     let cands = &sys.topology.candidates;
-    let nodes = &sys.reference.nodes;
     let half_length =
         |p: [f64; 2], q: [f64; 2]| 0.5 * ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
     let active = |i: usize| forces[i].response.n > 0.0;
@@ -123,12 +125,10 @@ fn node_records(sys: &System, forces: &[NodeForces]) -> Vec<ContactNodeRecord> {
         .enumerate()
         .map(|(i, c)| {
             let f = &forces[i];
-            let mut aref = 0.0;
             let mut acur = 0.0;
             let touching = c.neighbours.iter().any(|&j| active(i) && active(j));
             for &j in &c.neighbours {
                 if !touching || (active(i) && active(j)) {
-                    aref += half_length(nodes[c.node], nodes[cands[j].node]);
                     acur += half_length(f.xy, forces[j].xy);
                 }
             }
@@ -138,7 +138,7 @@ fn node_records(sys: &System, forces: &[NodeForces]) -> Vec<ContactNodeRecord> {
                 node: c.node,
                 x_mm: f.xy[0],
                 y_mm: f.xy[1],
-                area_ref_mm: aref,
+                area_ref_mm: sys.reference.a0_mm[i],
                 area_cur_mm: acur,
                 normal_force_n: r.n,
                 pressure_mpa: press,

@@ -1,5 +1,6 @@
 //! The reference configuration: node coordinates X and what the solver
-//! derives from them, the contact candidates' tributary lengths A_i and
+//! derives from them, the contact candidates' fixed tributary lengths A0_i
+//! (Eq. 50), the penalty tributary lengths A_i and
 //! penalty stiffnesses k_i = ε_N A_i, and the force scale of the
 //! convergence test. It is updatable: moving the reference (adaptive
 //! meshing of the wear stage, Eq. 57-58, or re-meshing between runs)
@@ -13,9 +14,16 @@ use super::topology::Topology;
 pub struct Reference {
     /// Node coordinates X (mm).
     pub nodes: Vec<[f64; 2]>,
-    /// Tributary length A_i of each contact candidate: half the length of
-    /// each of its boundary edges to other candidates (mm per mm width);
-    /// [`Reference::force_scale`] if it has none.
+    /// Fixed reference tributary length A0_i of each contact candidate
+    /// (Eq. 50, in 2D a length, mm² per mm width = mm): half the reference
+    /// length of every boundary edge between the node and an adjacent
+    /// candidate, A0_i = ½ Σ_j |X_i − X_j| over the candidates j that share
+    /// a boundary edge with i; 0 for a candidate without one. It does not
+    /// depend on which nodes are in contact, so it is the same in every
+    /// increment of a reference configuration (computed once here).
+    pub a0_mm: Vec<f64>,
+    /// Tributary length A_i of the penalty: A0_i, or
+    /// [`Reference::force_scale`] for a candidate without candidate edges.
     pub tributary_mm: Vec<f64>,
     /// Penalty stiffness k_i = ε_N A_i of each candidate (N/mm per mm width).
     pub penalty: Vec<f64>,
@@ -60,20 +68,18 @@ impl Reference {
             ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt()
         };
         let cands = &topology.candidates;
-        let tributary_mm: Vec<f64> = cands
+        let a0_mm: Vec<f64> = cands
             .iter()
             .map(|c| {
-                let a: f64 = c
-                    .neighbours
+                c.neighbours
                     .iter()
                     .map(|&j| 0.5 * dist(c.node, cands[j].node))
-                    .sum();
-                if a <= 0.0 {
-                    force_scale
-                } else {
-                    a
-                }
+                    .sum()
             })
+            .collect();
+        let tributary_mm: Vec<f64> = a0_mm
+            .iter()
+            .map(|&a| if a <= 0.0 { force_scale } else { a })
             .collect();
         let penalty = tributary_mm
             .iter()
@@ -81,6 +87,7 @@ impl Reference {
             .collect();
         Ok(Reference {
             nodes,
+            a0_mm,
             tributary_mm,
             penalty,
             force_scale,

@@ -25,9 +25,13 @@ pub struct State {
 
 /// One contact candidate node at the end of an increment.
 ///
-/// Forces are per mm of block width (2D). Areas are tributary lengths of the
-/// node's boundary edges that are in contact (both end nodes carrying normal
-/// force; all of its candidate edges if none is), per mm of width.
+/// Forces are per mm of block width (2D), areas are lengths (mm² per mm of
+/// width). `area_ref_mm` is the node's fixed reference tributary length A0
+/// (Eq. 50): half of every boundary edge to an adjacent contact candidate,
+/// in reference coordinates, the same in every increment. `area_cur_mm` is
+/// the contact area in the current configuration: the half lengths of the
+/// node's boundary edges that are in contact (both end nodes carrying
+/// normal force; all of its candidate edges if none is).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContactNodeRecord {
     /// Node id (0-based).
@@ -36,9 +40,10 @@ pub struct ContactNodeRecord {
     pub x_mm: f64,
     /// Current position (mm).
     pub y_mm: f64,
-    /// Nodal area in the reference configuration (mm² per mm width = mm).
+    /// Fixed reference tributary length A0 (Eq. 50; mm² per mm width = mm).
     pub area_ref_mm: f64,
-    /// Nodal area in the current configuration.
+    /// Contact area in the current configuration (edges in contact, mm);
+    /// pressure and traction are per this area.
     pub area_cur_mm: f64,
     /// Normal nodal force N (N per mm width), ≥ 0.
     pub normal_force_n: f64,

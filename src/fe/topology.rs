@@ -54,6 +54,11 @@ pub struct Topology {
     pub elem_pos: Vec<[usize; 64]>,
     /// Contact candidates, in the order of the model's candidate list.
     pub candidates: Vec<CandidateDofs>,
+    /// The outer boundary as a loop of node ids, counter-clockwise (element
+    /// edges used by one element, chained end to start from the smallest
+    /// node id); `None` if the boundary is not one loop. The fold-through
+    /// check of every converged increment ([`super::fold`]) tests it.
+    pub boundary_loop: Option<Vec<usize>>,
 }
 
 impl Topology {
@@ -136,6 +141,7 @@ impl Topology {
             })
             .collect();
         let neighbours = boundary_neighbours(elements, n_nodes, candidates);
+        let boundary_loop = boundary_loop(elements);
         let position = |r: Option<usize>, col: Option<usize>| match (r, col) {
             (Some(r), Some(col)) => pattern.position(r, col),
             _ => NONE,
@@ -172,6 +178,7 @@ impl Topology {
             pattern,
             elem_pos,
             candidates,
+            boundary_loop,
         })
     }
 
@@ -228,6 +235,40 @@ fn number_equations(n_nodes: usize, supports: &[Support]) -> Vec<Option<usize>> 
         }
     }
     eq
+}
+
+/// The boundary edges (used by one element) directed as in their
+/// counter-clockwise element, chained into one loop from the smallest node
+/// id; `None` if they do not form exactly one loop (as
+/// [`crate::mesh::boundary::boundary_nodes`] of a mesh).
+fn boundary_loop(elements: &[[usize; 4]]) -> Option<Vec<usize>> {
+    let mut count: HashMap<(usize, usize), usize> = HashMap::new();
+    for el in elements {
+        for i in 0..4 {
+            let (a, b) = (el[i], el[(i + 1) % 4]);
+            *count.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    let mut next: HashMap<usize, usize> = HashMap::new();
+    for el in elements {
+        for i in 0..4 {
+            let (a, b) = (el[i], el[(i + 1) % 4]);
+            if count[&(a.min(b), a.max(b))] == 1 && next.insert(a, b).is_some() {
+                return None;
+            }
+        }
+    }
+    let start = *next.keys().min()?;
+    let mut ids = vec![start];
+    let mut n = next[&start];
+    while n != start {
+        if ids.len() > next.len() {
+            return None;
+        }
+        ids.push(n);
+        n = *next.get(&n)?;
+    }
+    (ids.len() == next.len()).then_some(ids)
 }
 
 /// For every candidate, the candidates it shares a boundary edge with (an
