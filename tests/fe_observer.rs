@@ -1,8 +1,11 @@
 //! The open solver driven through an observer.
 //!
-//! Set-up shared by both tests: a 30 x 11.245 mm block of 10 x 4 elements
-//! (`QuadMesh::rectangle`, leading edge at min x, so the counter surface
-//! moves in +x), the paper's viscoelastic rubber (`Viscoelastic::paper()`,
+//! Set-up: the streaming test runs the pre-conditioned 30 x 11.245 mm block
+//! of 32 x 8 elements (`bench::fe::preconditioned_mesh`), the move test a
+//! 30 x 11.245 mm rectangle of 10 x 4 elements (`QuadMesh::rectangle`) with
+//! the sand-paper track cut to 4 mm, before its leading edge folds through
+//! itself (at about 7 mm, which stops the run, see `tests/fe_steps.rs`);
+//! both have the leading edge at min x, so the counter surface moves in +x; the paper's viscoelastic rubber (`Viscoelastic::paper()`,
 //! so the Gauss points carry Maxwell history), the five steps of Table 4 at
 //! p = 1.2 MPa, v = 100 mm/s, μ_alu = 0.35, μ_sp = 1.0, with the tracks
 //! shortened to 5 mm of aluminium and 10 mm of sand paper so that a run
@@ -18,13 +21,21 @@ use treadwear::wear::FrictionalEnergy;
 const SANDPAPER: usize = 4;
 
 fn mesh() -> QuadMesh {
+    treadwear::bench::fe::preconditioned_mesh(32, 8).unwrap()
+}
+
+fn rectangle() -> QuadMesh {
     QuadMesh::rectangle(30.0, 11.245, 10, 4)
 }
 
 fn steps(model: &Model) -> Vec<Step> {
+    steps_with(model, 10.0)
+}
+
+fn steps_with(model: &Model, abrasive_track_mm: f64) -> Vec<Step> {
     TestProgram {
         aluminium_track_mm: 5.0,
-        abrasive_track_mm: 10.0,
+        abrasive_track_mm,
         area_mm: model.top_length(),
         ..treadwear::config::defaults::program(&treadwear::config::defaults::RIG, 1.2, 100.0, 1.0)
     }
@@ -183,10 +194,10 @@ impl Observer for MoveOnce {
 /// than 0.1 µm: the move is seen by the solution.
 #[test]
 fn moving_the_reference_mid_run_equals_a_restart_on_the_moved_mesh() {
-    let mesh = mesh();
+    let mesh = rectangle();
     let mat = Viscoelastic::paper();
     let model = Model::block(&mesh, &mat).unwrap();
-    let steps = steps(&model);
+    let steps = steps_with(&model, 4.0);
     let bottom = mesh.node_set("bottom").unwrap();
     let mut delta = vec![[0.0, 0.0]; mesh.nodes.len()];
     for &n in bottom {

@@ -4,7 +4,9 @@
 //! observer of a run, sums to the work of the friction force on the
 //! counter surface in steady sliding.
 //!
-//! Set-up: a 30 x 11.245 mm block of 10 x 4 elements (`QuadMesh::rectangle`),
+//! Set-up: the pre-conditioned 30 x 11.245 mm block of 32 x 8 elements
+//! (`bench::fe::preconditioned_mesh`; the unworn rectangle's leading edge
+//! folds through itself on the sand paper and stops the run),
 //! the paper's viscoelastic rubber, Table 4 at p = 1.2 MPa, v = 100 mm/s,
 //! μ_alu = 0.35, μ_sp = 1.0, with 5 mm of aluminium and 100 mm of sand paper.
 //! Increments are at most 1 % of a step (1 mm of sliding), so that the
@@ -16,23 +18,21 @@
 //!
 //! Reference: the work of the friction force over the same increments,
 //! W = Σ ½ (F_T(t_n) + F_T(t_{n+1})) |Δx_s|, summed by the same observer.
-//! Expected D ≤ W, and D within 1 % of W. The coarse block still creeps a
-//! little (the long relaxation times of the Prony series), so a small part
-//! of the friction work still goes into the block rather than into nodal
-//! slip: measured 0.6 % over the second half of the track and 0.5 % over its
-//! last quarter, falling as the block settles. The 25 x 9 block of
-//! `fe_steps.rs`, slid 200 mm, comes within 0.5 %.
+//! Expected D ≤ W, and D within 1 % of W. The block still creeps a little
+//! (the long relaxation times of the Prony series), so a small part of the
+//! friction work still goes into the block rather than into nodal slip (the
+//! test prints both). The same block in `fe_steps.rs`, slid 200 mm, comes
+//! within 0.5 %.
 
 use treadwear::fe::{
     Action, IncrementRecord, Model, Params, RunStatus, Solver, State, TestProgram,
 };
 use treadwear::material::Viscoelastic;
-use treadwear::mesh::QuadMesh;
 use treadwear::wear::FrictionalEnergy;
 
 #[test]
 fn streamed_frictional_energy_equals_work_of_friction_force_in_steady_sliding() {
-    let mesh = QuadMesh::rectangle(30.0, 11.245, 10, 4);
+    let mesh = treadwear::bench::fe::preconditioned_mesh(32, 8).unwrap();
     let mat = Viscoelastic::paper();
     let model = Model::block(&mesh, &mat).unwrap();
     let program = TestProgram {
