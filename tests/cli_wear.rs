@@ -15,29 +15,13 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// A 20 x 6 rectangle mesh of the block, written by `treadwear mesh`.
+/// A 24 x 6 mesh of the pre-conditioned block outline (the unworn
+/// rectangle folds at its leading corner, see docs/fe.md).
 fn mesh(dir: &Path) -> PathBuf {
-    let out = dir.join("mesh");
-    let st = Command::new(exe())
-        .args([
-            "mesh",
-            "--block",
-            "30x11.245",
-            "--nx",
-            "20",
-            "--ny",
-            "6",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
-    out.join("mesh.inp")
+    let m = treadwear::bench::fe::preconditioned_mesh(24, 6).unwrap();
+    let p = dir.join("mesh.inp");
+    std::fs::write(&p, treadwear::mesh::write_inp(&m)).unwrap();
+    p
 }
 
 fn wear(args: &[&str], mesh: &Path, out: &Path) -> std::process::Output {

@@ -61,7 +61,9 @@ fn invalid_laws_are_refused() {
 }
 
 fn small_test(algorithm: Algorithm, runs: usize) -> (QuadMesh, WearTest) {
-    let mesh = QuadMesh::rectangle(30.0, 11.245, 20, 6);
+    // The pre-conditioned outline: the unworn rectangle folds at its
+    // leading corner (docs/fe.md).
+    let mesh = treadwear::bench::fe::preconditioned_mesh(24, 6).unwrap();
     let rig = defaults::RIG;
     let mat = Viscoelastic::paper();
     let mut program = defaults::program(&rig, 1.2, 100.0, 0.9);
