@@ -87,6 +87,7 @@ fn small_test(algorithm: Algorithm, runs: usize) -> (QuadMesh, WearTest) {
             ..RemeshParams::default()
         },
         pp_substeps: 4,
+        spread_mm: 1.0,
     };
     (mesh, test)
 }
@@ -159,4 +160,42 @@ fn zero_runs_is_an_error() {
     let (mesh, test) = small_test(Algorithm::PostProcessing, 0);
     let mat = Viscoelastic::paper();
     assert!(run_wear_test(&mesh, &mat, &test, &mut |_, _| {}).is_err());
+}
+
+#[test]
+fn spreading_keeps_the_total_wear_and_lowers_the_edge_peak() {
+    use treadwear::wear::driver::spread_volumes;
+    use treadwear::wear::{tributary_lengths, Remesher};
+    let mesh = treadwear::bench::fe::preconditioned_mesh(24, 6).unwrap();
+    let worn = mesh.node_set("free").unwrap().to_vec();
+    let rm = Remesher::new(&mesh, &worn, RemeshParams::default()).unwrap();
+    let a0 = tributary_lengths(&mesh, &mesh.nodes, rm.worn());
+    // A spike at one bottom node on top of a uniform wear.
+    let bottom = mesh.node_set("bottom").unwrap();
+    let spike = rm.worn().iter().position(|n| n == &bottom[3]).unwrap();
+    let v: Vec<f64> = (0..a0.len())
+        .map(|i| 1e-3 * a0[i] + if i == spike { 5e-3 } else { 0.0 })
+        .collect();
+    let total: f64 = v.iter().sum();
+    for ell in [0.5, 1.0, 2.0] {
+        let s = spread_volumes(&rm, &mesh.nodes, &a0, &v, ell);
+        let t: f64 = s.iter().sum();
+        assert!(
+            (t / total - 1.0).abs() < 1e-12,
+            "ℓ = {ell}: total {t} vs {total}"
+        );
+        let peak = |w: &[f64]| {
+            w.iter()
+                .zip(&a0)
+                .filter(|(_, a)| **a > 0.0)
+                .map(|(w, a)| w / a)
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            peak(&s) < peak(&v),
+            "ℓ = {ell}: the peak height did not fall"
+        );
+    }
+    // ℓ = 0 is the identity.
+    assert_eq!(spread_volumes(&rm, &mesh.nodes, &a0, &v, 0.0), v);
 }

@@ -41,6 +41,10 @@ pub struct Args {
     /// paper: Eq. 42 applied to the node's power w·P_i.
     #[arg(long, default_value = "density", value_parser = ["density", "paper"])]
     pub nodal_law: String,
+    /// Length (mm) over which each node's wear is spread along the worn
+    /// boundary before the mesh moves (0: node by node, as the paper).
+    #[arg(long, default_value_t = 1.0)]
+    pub spread_mm: f64,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -97,6 +101,7 @@ pub fn run(args: &Args) -> Result<()> {
             NodalLaw::Density
         },
         solver,
+        spread_mm: args.spread_mm,
         out: args.out.clone(),
     };
     let r = wear(&req)?;

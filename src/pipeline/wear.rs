@@ -58,6 +58,9 @@ pub struct WearRequest {
     pub nodal_law: NodalLaw,
     /// Solver parameters.
     pub solver: Params,
+    /// Length over which the nodal wear is spread along the worn boundary
+    /// (mm; 0 = node by node, see [`crate::wear::driver::spread_volumes`]).
+    pub spread_mm: f64,
     /// Output folder.
     pub out: PathBuf,
 }
@@ -74,6 +77,7 @@ pub struct WearReport {
     pub test: String,
     pub algorithm: Algorithm,
     pub wear_law: LawReport,
+    pub spread_mm: f64,
     pub pressure_mpa: f64,
     pub velocity_mm_s: f64,
     pub mu_sp: f64,
@@ -148,6 +152,13 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         });
     }
     let case = TestCase::read(&test_dir)?;
+    if !(req.spread_mm >= 0.0 && req.spread_mm.is_finite()) {
+        return Err(Error::Argument {
+            name: "--spread-mm".into(),
+            value: req.spread_mm.to_string(),
+            reason: "must be a length >= 0 in mm".into(),
+        });
+    }
     let runs = req.runs.unwrap_or(case.runs as usize);
     if runs == 0 {
         return Err(Error::Argument {
@@ -201,6 +212,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
             ..RemeshParams::default()
         },
         pp_substeps: 10,
+        spread_mm: req.spread_mm,
     };
     let out = OutDir::new(&req.out)?;
     let t0 = std::time::Instant::now();
@@ -270,6 +282,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         campaign: req.campaign.display().to_string(),
         test: req.test.clone(),
         algorithm: req.algorithm,
+        spread_mm: req.spread_mm,
         wear_law: LawReport {
             k_w,
             a_w,

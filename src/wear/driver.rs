@@ -84,6 +84,10 @@ pub struct WearTest {
     /// Post-processing: the run's wear is applied in this many equal moves
     /// (each with its normals and abrasion iteration; module doc).
     pub pp_substeps: usize,
+    /// Length (mm) over which the nodal wear volumes are spread along the
+    /// worn boundary before a move ([`spread_volumes`]); 0 applies them
+    /// node by node as the paper does.
+    pub spread_mm: f64,
 }
 
 /// Nodal figures of one run (the data of Fig. 18).
@@ -292,6 +296,67 @@ fn move_matching(
     Ok(moved)
 }
 
+/// Spread the nodal wear volumes `v` (per worn node, in the remesher's
+/// order) along the worn boundary with a Gaussian kernel of width `ell`
+/// (mm, arc length in the positions `x`, cut at 3 `ell`): node j gives its
+/// volume to the nodes i around it in proportion to `A0_i K(s_i − s_j)`,
+/// so `Σ V` is kept exactly. Why: the frictional power of the node at the
+/// contact edge is a discretisation peak (it grows without bound as the
+/// mesh is refined; docs/fe.md), and moving that one node by its own wear
+/// run after run flattens the corner element until the mesh check stops
+/// the test; spread over a fixed length in mm the wear profile is the same
+/// on every mesh finer than that length.
+pub fn spread_volumes(
+    remesher: &Remesher,
+    x: &[[f64; 2]],
+    a0: &[f64],
+    v: &[f64],
+    ell: f64,
+) -> Vec<f64> {
+    if ell <= 0.0 {
+        return v.to_vec();
+    }
+    let worn = remesher.worn();
+    // Arc length along the boundary loop, of every worn node.
+    let boundary = remesher.boundary();
+    let nb = boundary.len();
+    // Start the loop at a non-worn node so that the worn chain is not cut.
+    let start = (0..nb)
+        .find(|&k| !remesher.is_worn(boundary[k]))
+        .unwrap_or(0);
+    let mut s_of = std::collections::HashMap::new();
+    let mut s = 0.0;
+    for i in 0..nb {
+        let (a, b) = (boundary[(start + i) % nb], boundary[(start + i + 1) % nb]);
+        s_of.insert(a, s);
+        s += ((x[b][0] - x[a][0]).powi(2) + (x[b][1] - x[a][1]).powi(2)).sqrt();
+    }
+    let pos: Vec<f64> = worn.iter().map(|n| s_of[n]).collect();
+    let kernel = |d: f64| {
+        let r = d / ell;
+        if r.abs() > 3.0 {
+            0.0
+        } else {
+            (-0.5 * r * r).exp()
+        }
+    };
+    let mut out = vec![0.0; v.len()];
+    for (j, &vj) in v.iter().enumerate() {
+        if vj <= 0.0 {
+            continue;
+        }
+        let norm: f64 = (0..v.len()).map(|i| a0[i] * kernel(pos[i] - pos[j])).sum();
+        if norm <= 0.0 {
+            out[j] += vj;
+            continue;
+        }
+        for i in 0..v.len() {
+            out[i] += vj * a0[i] * kernel(pos[i] - pos[j]) / norm;
+        }
+    }
+    out
+}
+
 /// Nodal wear of the adaptive algorithm inside one run.
 struct AdaptiveWear<'r> {
     remesher: &'r Remesher,
@@ -314,6 +379,7 @@ struct AdaptiveWear<'r> {
     since_update: usize,
     updates: usize,
     error: Option<RemeshError>,
+    spread_mm: f64,
 }
 
 impl AdaptiveWear<'_> {
@@ -327,6 +393,13 @@ impl AdaptiveWear<'_> {
 
     /// Move the reference by the pending wear; returns the node deltas.
     fn flush(&mut self, x_cur: &[[f64; 2]]) -> Result<Vec<[f64; 2]>, RemeshError> {
+        self.pending = spread_volumes(
+            self.remesher,
+            &self.x_ref,
+            &self.a0,
+            &self.pending,
+            self.spread_mm,
+        );
         let moved = move_matching(self.remesher, &self.x_ref, x_cur, &self.pending)?;
         let delta = moved
             .nodes
@@ -438,6 +511,7 @@ fn one_run(
             // move at a worn corner turns the averaged normal so far from
             // the faces that the bounded abrasion factors cannot make the
             // element volume match the nodal one.
+            let v = spread_volumes(remesher, &mesh.nodes, &a0, &v, test.spread_mm);
             let parts = test.pp_substeps.max(1);
             let vp: Vec<f64> = v.iter().map(|x| x / parts as f64).collect();
             let mut x_ref = mesh.nodes.clone();
@@ -470,6 +544,7 @@ fn one_run(
                 since_update: 0,
                 updates: 0,
                 error: None,
+                spread_mm: test.spread_mm,
             };
             let out = solver.drive(&test.steps, solver.initial_state(), None, &mut am);
             if let Some(e) = am.error.take() {
