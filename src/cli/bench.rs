@@ -15,6 +15,8 @@ pub enum What {
     Material(crate::bench::material::Args),
     /// FE solver runs and CalculiX comparison.
     Fe(crate::bench::fe::Args),
+    /// The multi-run wear test (PP and AM) on the campaign's validation tests.
+    Wear(crate::bench::wear::Args),
 }
 
 /// Run `treadwear bench`.
@@ -25,5 +27,6 @@ pub fn run(what: &What) -> Result<()> {
         What::Mesh(a) => crate::bench::mesh::run(a),
         What::Material(a) => crate::bench::material::run(a),
         What::Fe(a) => crate::bench::fe::run(a),
+        What::Wear(a) => crate::bench::wear::run(a),
     }
 }
