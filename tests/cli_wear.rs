@@ -134,6 +134,30 @@ fn bad_inputs_exit_2_and_write_nothing() {
             "k_w",
         ),
     ];
+    // A campaign copy with a test outside the friction grid (p = 3 MPa).
+    let camp = d.join("campaign");
+    std::fs::create_dir_all(camp.join("tests/p3-v100")).unwrap();
+    for f in ["campaign.toml", "friction.csv", "material.toml", "wear.csv"] {
+        std::fs::copy(Path::new("samples/lab-a").join(f), camp.join(f)).unwrap();
+    }
+    std::fs::write(
+        camp.join("tests/p3-v100/test.toml"),
+        "pressure_mpa = 3.0\nvelocity_mm_s = 100.0\nruns = 2\n",
+    )
+    .unwrap();
+    let camp_s = camp.display().to_string();
+    let mut cases = cases;
+    cases.push((
+        vec![
+            "--campaign",
+            camp_s.as_str(),
+            "--test",
+            "p3-v100",
+            "--k-w",
+            "3e-5",
+        ],
+        "outside the friction grid",
+    ));
     for (i, (args, expect)) in cases.iter().enumerate() {
         let out = d.join(format!("out{i}"));
         let o = wear(args, &m, &out);

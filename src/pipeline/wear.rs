@@ -3,8 +3,8 @@
 //! `nodal_power.csv`, `mass.csv`, `mesh_run_K.vtu` + `mesh_runs.pvd`.
 //!
 //! The condition (p, v, runs) comes from the test's `test.toml`, μ_sp at
-//! (p, v) from the campaign's `friction.csv` (bilinear in p and ln v, with a
-//! note when extrapolating), μ_alu, the acceleration and the track lengths
+//! (p, v) from the campaign's `friction.csv` (bilinear in p and ln v; a
+//! condition outside its grid is an error), μ_alu, the acceleration and the track lengths
 //! from `campaign.toml`, ρ and the block width from its `[block]`. The wear
 //! law comes from a `[wear]` file, from `--k-w/--a-w`, or, if neither is
 //! given, is fitted to the campaign's `wear.csv` (the linear law with the
@@ -184,6 +184,18 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
     let mu = campaign
         .friction
         .mu_sp(case.pressure_mpa, case.velocity_mm_s)?;
+    if let Some(note) = &mu.note {
+        // A wear test at a condition the friction measurements do not
+        // cover would run on a guessed μ_sp: refused, not warned.
+        return Err(Error::Argument {
+            name: "--test".into(),
+            value: req.test.clone(),
+            reason: format!(
+                "its condition p = {} MPa, v = {} mm/s lies outside the friction grid: {note}; extend friction.csv to cover it",
+                case.pressure_mpa, case.velocity_mm_s
+            ),
+        });
+    }
     let mu_source = format!(
         "interpolated in {} (bilinear in p and ln v){}",
         campaign.friction.file.display(),
