@@ -340,10 +340,8 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
 
 /// The mesh outline as a closed, counter-clockwise contour CSV (mm).
 fn contour_csv(mesh: &QuadMesh) -> Result<String> {
-    let mut c = outline(mesh)
+    // `outline` builds a `Contour`, which is counter-clockwise already.
+    let c = outline(mesh)
         .ok_or_else(|| Error::stage("wear", "the mesh has no single closed boundary"))?;
-    if c.signed_area() < 0.0 {
-        c = crate::polygon::Contour::new(c.points.iter().rev().copied().collect());
-    }
     Ok(crate::io::write_contour_csv(&c, Some(6)))
 }

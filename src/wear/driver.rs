@@ -363,8 +363,6 @@ struct AdaptiveWear<'r> {
     law: &'r WearLaw,
     wear_step: usize,
     update_every: usize,
-    /// Candidate index -> position in the remesher's worn list.
-    order: Vec<usize>,
     /// Reference coordinates now (moved by every update).
     x_ref: Vec<[f64; 2]>,
     a0: Vec<f64>,
@@ -427,8 +425,7 @@ impl Observer for AdaptiveWear<'_> {
                 let d = 0.5 * (self.previous_force[k] + f) * n.slip_increment_mm.abs();
                 self.energy[k] += d;
                 if d > 0.0 && record.dt_s > 0.0 {
-                    let w = self.order[k];
-                    self.pending[w] += self.law.volume_per_width(d, self.a0[w], record.dt_s);
+                    self.pending[k] += self.law.volume_per_width(d, self.a0[k], record.dt_s);
                 }
             }
             self.previous_force[k] = f;
@@ -467,15 +464,10 @@ fn one_run(
     let model = Model::block(mesh, material).map_err(fe)?;
     let solver =
         Solver::with_topology(&model, test.solver.clone(), topology.clone()).map_err(fe)?;
+    // The remesher was built on the candidate list, so its worn nodes, the
+    // records' contact nodes and every per-node vector here share one order.
     let worn = remesher.worn();
-    let order: Vec<usize> = candidates
-        .iter()
-        .map(|c| {
-            worn.iter()
-                .position(|w| w == c)
-                .expect("candidates are worn nodes")
-        })
-        .collect();
+    debug_assert_eq!(worn, candidates);
     let a0 = crate::wear::remesh::tributary_lengths(mesh, &mesh.nodes, worn);
     let t_wear = test.steps[test.wear_step].duration_s;
     let area_before = mesh_area(mesh, &mesh.nodes);
@@ -486,14 +478,7 @@ fn one_run(
             if let Some(e) = out.failure.clone() {
                 return Err(fe(e));
             }
-            let mut d = vec![0.0; worn.len()];
-            for (node, di) in energy.per_node() {
-                let k = candidates
-                    .iter()
-                    .position(|&c| c == node)
-                    .expect("candidate");
-                d[order[k]] = di;
-            }
+            let d: Vec<f64> = energy.per_node().into_iter().map(|(_, di)| di).collect();
             let v: Vec<f64> = d
                 .iter()
                 .zip(&a0)
@@ -534,7 +519,6 @@ fn one_run(
                 law: &test.law,
                 wear_step: test.wear_step,
                 update_every,
-                order: order.clone(),
                 x_ref: mesh.nodes.clone(),
                 a0: a0.clone(),
                 previous_force: vec![0.0; n],
@@ -557,11 +541,7 @@ fn one_run(
                 let x_cur = am.current(&out.state);
                 am.flush(&x_cur).map_err(remesh_err)?;
             }
-            let mut d = vec![0.0; worn.len()];
-            for (k, &e) in am.energy.iter().enumerate() {
-                d[order[k]] = e;
-            }
-            (out, d, am.applied.clone(), am.x_ref.clone(), am.updates)
+            (out, am.energy, am.applied, am.x_ref, am.updates)
         }
     };
     let area_after = mesh_area(mesh, &moved);
