@@ -10,6 +10,7 @@ mod demo;
 mod fit;
 mod mesh;
 mod photos;
+mod run;
 mod samples;
 mod simulate;
 mod wear;
@@ -27,6 +28,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the whole chain on the bundled sample and write out/demo.
     Demo(demo::Args),
+    /// The main job on a campaign: photos -> mesh -> wear test -> experiment vs simulation -> report.
+    Run(run::Args),
     /// Generate synthetic photos and lab data with known ground truth.
     Samples(samples::Args),
     /// Side photo of a block -> its contour in mm.
@@ -81,6 +84,7 @@ pub fn main() -> i32 {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Demo(a) => demo::run(a),
+        Command::Run(a) => run::run(a),
         Command::Samples(a) => samples::run(a),
         Command::Contour(a) => contour::run(a),
         Command::Align(a) => photos::run_align(a),

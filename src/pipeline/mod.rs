@@ -7,5 +7,6 @@ pub mod demo;
 pub mod fit;
 pub mod mesh;
 pub mod photos;
+pub mod run;
 pub mod samples;
 pub mod wear;
