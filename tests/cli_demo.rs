@@ -7,20 +7,23 @@ fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_treadwear")
 }
 
-/// Goal: the demo completes on `samples/lab-a/tests/p1.2-v100`.
-/// Reference: the sample's `truth.json` (exact side-profile mass loss) and the
-/// campaign's friction table. Tolerances: photo-derived mass loss within 3 %
-/// (issue acceptance for photos without stuck particles); steady sliding
-/// F_T/F_N within 1 % of the interpolated mu_sp, F_T being the friction force
-/// on the block along the counter surface's motion (positive in sliding).
-/// The sample's leading edge is at min x (generator's construction): the
-/// demo detects it from the measured contour and slides in +x.
+/// Goal: the demo (`treadwear run` on the bundled campaign) completes the
+/// whole chain on `samples/lab-a/tests/p1.2-v100`.
+/// References: the sample's `truth.json` (exact side-profile mass loss, the
+/// leading edge at min x by the generator's construction) and its weighed
+/// `mass.csv`. Tolerances: photo-derived mass loss within 3 % of the truth
+/// (photos without stuck particles dominate the error budget); the 20-run
+/// simulation with the campaign's fitted law within 5 % of the weighed
+/// loss (1.6 % measured; the synthetic campaign's wear grows with the
+/// surface temperature, which a linear law fitted over the whole grid
+/// absorbs only on average); the comparison figures finite and the
+/// regions named from the leading end.
 #[test]
 fn demo_on_bundled_sample_matches_truth() {
     let out = std::env::temp_dir().join(format!("tw-demo-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let st = Command::new(bin())
-        .args(["demo", "--out"])
+        .args(["demo", "--test", "p1.2-v100", "--quiet", "--out"])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -31,7 +34,8 @@ fn demo_on_bundled_sample_matches_truth() {
         String::from_utf8_lossy(&st.stderr)
     );
     let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("p1.2-v100/summary.json")).unwrap())
+            .unwrap();
     let truth: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
             std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -47,24 +51,26 @@ fn demo_on_bundled_sample_matches_truth() {
         "photo {photo} mg vs truth {exact} mg"
     );
     assert!(s["mesh"]["min_scaled_jacobian"].as_f64().unwrap() >= 0.5);
-    assert_eq!(s["simulation"]["status"], "completed");
     assert_eq!(s["mesh"]["leading"]["side"], "min-x");
     assert_eq!(s["mesh"]["leading"]["detection"]["leading"], "min-x");
-    assert_eq!(s["simulation"]["leading_edge"], "min-x");
-    assert_eq!(s["simulation"]["sliding_direction"], "+x");
-    let last = s["simulation"]["steps"].as_array().unwrap().last().unwrap();
-    let ratio =
-        last["tangential_force_n"].as_f64().unwrap() / last["normal_force_n"].as_f64().unwrap();
-    let mu = s["simulation"]["mu_sp"].as_f64().unwrap();
-    assert!(
-        (ratio - mu).abs() / mu < 0.01,
-        "F_T/F_N {ratio} vs mu_sp {mu}"
-    );
+    assert_eq!(s["wear"]["runs"], 20);
+    assert!(s["wear"]["min_scaled_jacobian"].as_f64().unwrap() >= 0.4);
+    let m = &s["compare"]["mass"];
+    let pct = m["simulated_vs_weighed_pct"].as_f64().unwrap();
+    assert!(pct.abs() < 5.0, "simulated vs weighed {pct} %");
+    let c = &s["compare"];
+    assert_eq!(c["regions"][0]["name"], "leading");
+    for k in ["profile_rms_mm", "hausdorff_mm"] {
+        assert!(c[k].as_f64().unwrap().is_finite(), "{k}");
+    }
     for f in [
         "index.html",
-        "mesh/mesh.vtu",
-        "mesh/mesh.inp",
-        "photos/photos.json",
+        "summary.json",
+        "p1.2-v100/report.html",
+        "p1.2-v100/mesh/mesh.vtu",
+        "p1.2-v100/mesh/mesh.inp",
+        "p1.2-v100/photos/photos.json",
+        "p1.2-v100/wear/mesh_runs.pvd",
     ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }

@@ -21,5 +21,6 @@ pub use contours::{
 };
 pub use mass::{compare_mass, MassComparison, MassPoint};
 pub use photo_wear::{
-    bottom_curve, clip_below, photo_wear, PhotoWear, PhotoWearError, PhotoWearParams, WearProfile,
+    bottom_curve, clip_below, photo_wear, same_block, PhotoWear, PhotoWearError, PhotoWearParams,
+    SameBlock, WearProfile, SAME_BLOCK_MAX_LENGTH_DIFF_MM, SAME_BLOCK_MAX_UPPER_RMS_MM,
 };

@@ -246,6 +246,70 @@ pub fn photo_wear(
     })
 }
 
+/// How well the after contour matches the before contour away from the
+/// worn bottom: a worn block keeps its upper half, a different block does
+/// not (see [`same_block`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SameBlock {
+    /// |length(after) − length(before)| of the x extents, mm.
+    pub length_diff_mm: f64,
+    /// RMS distance of the after contour's points in the upper half of the
+    /// block (below the top 0.5 mm, which the glue hides) to the before
+    /// contour, mm.
+    pub upper_rms_mm: f64,
+    /// Points that entered `upper_rms_mm`.
+    pub upper_points: usize,
+}
+
+/// Length of the x extent above which two photos show different blocks:
+/// wear rounds the bottom corners by tenths of a mm, it does not shorten
+/// the block's upper half (mm).
+pub const SAME_BLOCK_MAX_LENGTH_DIFF_MM: f64 = 0.25;
+/// Upper-half RMS distance above which two photos show different blocks
+/// (mm); on the 18 synthetic benchmark pairs the same block matches to
+/// at most 0.006 mm RMS and 0.011 mm in length (`bench photos --set all`).
+pub const SAME_BLOCK_MAX_UPPER_RMS_MM: f64 = 0.05;
+
+/// Compare the upper half of the two outlines (both in the before frame,
+/// y = 0 at the top, block at y < 0).
+pub fn same_block(before: &Contour, after: &Contour) -> SameBlock {
+    let bb = before.bbox();
+    let ba = after.bbox();
+    let y_lo = bb[1] + 0.5 * (bb[3] - bb[1]);
+    let y_hi = bb[3] - 0.5;
+    let n = before.points.len();
+    let dist = |p: [f64; 2]| {
+        let mut best = f64::INFINITY;
+        for i in 0..n {
+            let (a, b) = (before.points[i], before.points[(i + 1) % n]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l2 = dx * dx + dy * dy;
+            let t = if l2 > 0.0 {
+                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (ex, ey) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
+            best = best.min(ex * ex + ey * ey);
+        }
+        best
+    };
+    let (mut s, mut k) = (0.0, 0usize);
+    for &p in after.points.iter().filter(|p| p[1] > y_lo && p[1] < y_hi) {
+        s += dist(p);
+        k += 1;
+    }
+    SameBlock {
+        length_diff_mm: ((ba[2] - ba[0]) - (bb[2] - bb[0])).abs(),
+        upper_rms_mm: if k > 0 {
+            (s / k as f64).sqrt()
+        } else {
+            f64::INFINITY
+        },
+        upper_points: k,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

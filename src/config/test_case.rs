@@ -22,6 +22,10 @@ pub struct PhotoHints {
     pub seed_px: Option<[f64; 2]>,
 }
 
+/// How much a cumulative mass loss may fall from one weighing to the next
+/// before `mass.csv` is refused (mg): twice a 0.1 mg balance resolution.
+pub const MASS_DECREASE_TOLERANCE_MG: f64 = 0.2;
+
 /// One row of mass.csv.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassRow {
@@ -137,7 +141,8 @@ fn photo_file(dir: &Path, stem: &str) -> Option<PathBuf> {
 }
 
 impl MassSeries {
-    /// Read and validate mass.csv: runs ≥ 1, distances > 0, mass ≥ 0.
+    /// Read and validate mass.csv: runs ≥ 1 and increasing, distances > 0,
+    /// mass ≥ 0 and not decreasing (by more than [`MASS_DECREASE_TOLERANCE_MG`]).
     pub fn read(path: &Path) -> Result<MassSeries> {
         let t = read_csv(path)?;
         let (cr, cd, cm) = (
@@ -159,6 +164,29 @@ impl MassSeries {
             let m = t.parse_f64(line, "mass_loss_mg", &cells[cm])?;
             if m < 0.0 {
                 return Err(t.error(line, "mass_loss_mg", format!("{m} must not be negative")));
+            }
+            if let Some(prev) = rows.last() {
+                let prev: &MassRow = prev;
+                if run as u32 <= prev.run {
+                    return Err(t.error(
+                        line,
+                        "run",
+                        format!(
+                            "run {} does not follow run {} of line {}: rows must be in increasing run order",
+                            run, prev.run, prev.line
+                        ),
+                    ));
+                }
+                if m < prev.mass_loss_mg - MASS_DECREASE_TOLERANCE_MG {
+                    return Err(t.error(
+                        line,
+                        "mass_loss_mg",
+                        format!(
+                            "{m} mg is less than the {} mg of line {}: the mass loss is cumulative and cannot decrease by more than {MASS_DECREASE_TOLERANCE_MG} mg (twice a 0.1 mg balance resolution); check the weighings or the column",
+                            prev.mass_loss_mg, prev.line
+                        ),
+                    ));
+                }
             }
             rows.push(MassRow {
                 line,

@@ -3,7 +3,6 @@
 pub mod simulate;
 
 pub mod contour;
-pub mod demo;
 pub mod fit;
 pub mod mesh;
 pub mod photos;

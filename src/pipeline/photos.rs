@@ -6,7 +6,10 @@
 //! (docs/formats.md) or two photos and write the results through a staged
 //! [`OutDir`].
 
-use crate::compare::{photo_wear, PhotoWear, PhotoWearParams};
+use crate::compare::{
+    photo_wear, same_block, PhotoWear, PhotoWearParams, SameBlock, SAME_BLOCK_MAX_LENGTH_DIFF_MM,
+    SAME_BLOCK_MAX_UPPER_RMS_MM,
+};
 use crate::config::{defaults, CampaignFile, TestCase};
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
@@ -62,6 +65,8 @@ pub struct PairResult {
     pub scale: Scaled,
     /// Wear.
     pub wear: PhotoWear,
+    /// The after contour against the before contour away from the wear.
+    pub same_block: SameBlock,
     /// Grey photos (for the debug image).
     pub gray: [GrayImage; 2],
     pub timing: PairTiming,
@@ -128,7 +133,26 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     let t1 = Instant::now();
     let pair = align::pair_in_mm(&al, &cb, &ca, p.length_mm)?;
     let wear = photo_wear(&pair.before_mm, &pair.after_mm, &p.wear)?;
+    let same = same_block(&pair.before_mm, &pair.after_mm);
+    if std::env::var_os("TREADWEAR_DEBUG_SAME").is_some() {
+        eprintln!(
+            "same-block: length diff {:.4} mm, upper RMS {:.4} mm ({} points)",
+            same.length_diff_mm, same.upper_rms_mm, same.upper_points
+        );
+    }
+    if same.length_diff_mm > SAME_BLOCK_MAX_LENGTH_DIFF_MM
+        || !(same.upper_rms_mm <= SAME_BLOCK_MAX_UPPER_RMS_MM)
+    {
+        return Err(Error::stage(
+            "photos",
+            format!(
+                "the before and after photos do not show the same block: after alignment the blocks differ in length by {:.3} mm (limit {SAME_BLOCK_MAX_LENGTH_DIFF_MM} mm) and their upper halves, which wear does not reach, by {:.3} mm RMS (limit {SAME_BLOCK_MAX_UPPER_RMS_MM} mm); check that before.png and after.png are of one block",
+                same.length_diff_mm, same.upper_rms_mm
+            ),
+        ));
+    }
     Ok(PairResult {
+        same_block: same,
         alignment: al,
         before_px: cb.pixel,
         after_px: ca.pixel,
@@ -417,7 +441,12 @@ pub fn photos_command(
         wear,
         length_mm: t.length_mm,
     };
-    let r = measure_pair(&before, &after, &pp)?;
+    let r = measure_pair(&before, &after, &pp).map_err(|e| {
+        Error::context(
+            format!("{} and {}", t.before.display(), t.after.display()),
+            e,
+        )
+    })?;
     let mut notes = t.notes.clone();
     let w = &r.wear;
     if w.area_mm2 <= 0.0 || w.added_area_mm2 > 0.05 * w.area_mm2.abs() {

@@ -202,10 +202,8 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
     };
 
     let t = Instant::now();
-    let (photos, pair) = stage(
-        "photos",
-        photos_command(&test_dir, &dir.path("photos")?, &CommandParams::default()),
-    )?;
+    let (photos, pair) =
+        photos_command(&test_dir, &dir.path("photos")?, &CommandParams::default())?;
     walls.push(("photos".to_string(), t.elapsed().as_secs_f64()));
     say(
         "photos",
@@ -237,22 +235,19 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
 
     let t = Instant::now();
     let wear_dir = dir.path("wear")?;
-    let report: WearReport = stage(
-        "wear",
-        wear(&WearRequest {
-            mesh: quad.clone(),
-            mesh_source: format!("mesh of the before contour of {}", test_dir.display()),
-            campaign: job.campaign.clone(),
-            test: test.to_string(),
-            algorithm: job.algorithm,
-            runs: job.runs,
-            law: job.law.clone(),
-            nodal_law: NodalLaw::Density,
-            solver: Default::default(),
-            spread_mm: job.spread_mm,
-            out: wear_dir.clone(),
-        }),
-    )?;
+    let report: WearReport = wear(&WearRequest {
+        mesh: quad.clone(),
+        mesh_source: format!("mesh of the before contour of {}", test_dir.display()),
+        campaign: job.campaign.clone(),
+        test: test.to_string(),
+        algorithm: job.algorithm,
+        runs: job.runs,
+        law: job.law.clone(),
+        nodal_law: NodalLaw::Density,
+        solver: Default::default(),
+        spread_mm: job.spread_mm,
+        out: wear_dir.clone(),
+    })?;
     walls.push(("wear".to_string(), t.elapsed().as_secs_f64()));
     let simulated: Vec<f64> = report
         .runs
@@ -399,8 +394,17 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
     } else {
         job.tests.clone()
     };
-    // The campaign must be readable before any test starts.
+    // The campaign and every named test must exist before any test starts.
     crate::config::Campaign::read(&job.campaign)?;
+    for t in &job.tests {
+        let d = job.campaign.join("tests").join(t);
+        if !d.is_dir() {
+            return Err(Error::config(
+                d,
+                "test folder not found (expected <campaign>/tests/<name>/ as in docs/formats.md)",
+            ));
+        }
+    }
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
     let jobs = job.jobs.max(1).min(tests.len());
     let next = std::sync::atomic::AtomicUsize::new(0);
