@@ -170,3 +170,82 @@ fn bad_inputs_exit_2_and_write_nothing() {
         assert!(!out.exists(), "{args:?}: {} was written", out.display());
     }
 }
+
+/// Reads `wear.json` of a failed test and checks what it keeps: status,
+/// error, the completed runs numbered 1..n with their figures, and the
+/// per-run outputs of exactly those runs. Returns n.
+fn check_failed_report(out: &Path, k_w: f64, message: &str) -> usize {
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("wear.json")).unwrap()).unwrap();
+    assert_eq!(j["status"], "failed");
+    let error = j["error"].as_str().expect("error is a string");
+    assert!(
+        message.contains(error),
+        "stderr '{message}' lacks the error '{error}'"
+    );
+    let runs = j["runs"].as_array().unwrap();
+    for (i, r) in runs.iter().enumerate() {
+        assert_eq!(r["run"].as_u64(), Some(i as u64 + 1));
+        let v = r["wear_volume_mm3"].as_f64().unwrap();
+        let e = r["frictional_energy_n_mm"].as_f64().unwrap();
+        assert!((v / (k_w * e) - 1.0).abs() < 1e-9, "volume {v} vs k_w D");
+    }
+    let n = runs.len();
+    let mass = std::fs::read_to_string(out.join("mass.csv")).unwrap();
+    let rows = mass
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("run"))
+        .count();
+    assert_eq!(rows, n, "mass.csv rows");
+    for k in 1..=n {
+        assert!(out.join(format!("contour_run_{k}.csv")).exists());
+    }
+    assert!(!out.join(format!("contour_run_{}.csv", n + 1)).exists());
+    assert!(out.join("worn_contour.csv").exists());
+    n
+}
+
+#[test]
+fn a_wear_that_inverts_the_mesh_exits_2_and_keeps_the_runs_done() {
+    let d = scratch("fail");
+    let m = mesh(&d);
+    // k_w = 2e-3 (50x the campaign's fit: ~1 mm of wear per run) wears the
+    // leading corner so far that its first element folds in the sand-paper
+    // step of a later run; k_w = 1e-2 distorts it in the first run's
+    // re-meshing (scaled Jacobian < 0.2), before any run is complete.
+    for (k_w, runs, at_least) in [(2e-3, 8, 1), (1e-2, 3, 0)] {
+        let out = d.join(format!("w{k_w}"));
+        let o = wear(
+            &[
+                "--campaign",
+                "samples/lab-a",
+                "--test",
+                "p1.2-v100",
+                "--runs",
+                &runs.to_string(),
+                "--k-w",
+                &k_w.to_string(),
+            ],
+            &m,
+            &out,
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "k_w = {k_w}: {err}");
+        assert!(
+            err.contains("wear.json") && err.contains("\"status\": \"failed\""),
+            "k_w = {k_w}: the message does not point to the report: {err}"
+        );
+        let n = check_failed_report(&out, k_w, &err);
+        assert!(
+            n >= at_least && n < runs,
+            "k_w = {k_w}: {n} runs completed of {runs}"
+        );
+        // The message says which run failed and how many were kept.
+        assert!(err.contains(&format!("run {}:", n + 1)), "{err}");
+        match n {
+            0 => assert!(err.contains("no run completed"), "{err}"),
+            1 => assert!(err.contains("the run before is"), "{err}"),
+            n => assert!(err.contains(&format!("the {n} runs before are")), "{err}"),
+        }
+    }
+}

@@ -326,11 +326,15 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
     out.write_json("wear.json", &report)?;
     out.commit()?;
     if let Some(e) = outcome.failure {
+        let done = match report.runs.len() {
+            0 => "no run completed; the report is".to_string(),
+            1 => "the run before is".to_string(),
+            n => format!("the {n} runs before are"),
+        };
         return Err(Error::stage(
             "wear",
             format!(
-                "{e}; the {} runs before are in {}/wear.json (\"status\": \"failed\")",
-                report.runs.len(),
+                "{e}; {done} in {}/wear.json (\"status\": \"failed\")",
                 req.out.display()
             ),
         ));
