@@ -7,6 +7,7 @@ pub mod material;
 pub mod mesh;
 pub mod photos;
 pub mod wear;
+pub mod wear_mesh;
 
 /// Peak resident memory of this process in MiB (Linux `VmHWM`), if known.
 pub fn peak_memory_mib() -> Option<f64> {

@@ -17,6 +17,8 @@ pub enum What {
     Fe(crate::bench::fe::Args),
     /// The multi-run wear test (PP and AM) on the campaign's validation tests.
     Wear(crate::bench::wear::Args),
+    /// Mesh independence and wear-profile convergence of the wear test.
+    WearMesh(crate::bench::wear_mesh::Args),
 }
 
 /// Run `treadwear bench`.
@@ -28,5 +30,6 @@ pub fn run(what: &What) -> Result<()> {
         What::Material(a) => crate::bench::material::run(a),
         What::Fe(a) => crate::bench::fe::run(a),
         What::Wear(a) => crate::bench::wear::run(a),
+        What::WearMesh(a) => crate::bench::wear_mesh::run(a),
     }
 }
