@@ -6,6 +6,7 @@ pub mod fe;
 pub mod material;
 pub mod mesh;
 pub mod photos;
+pub mod runin;
 pub mod wear;
 
 /// Peak resident memory of this process in MiB (Linux `VmHWM`), if known.

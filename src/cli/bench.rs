@@ -17,6 +17,8 @@ pub enum What {
     Fe(crate::bench::fe::Args),
     /// The multi-run wear test (PP and AM) on the campaign's validation tests.
     Wear(crate::bench::wear::Args),
+    /// Run-in of an unworn block with rounded edges (beyond the paper).
+    Runin(crate::bench::runin::Args),
 }
 
 /// Run `treadwear bench`.
@@ -28,5 +30,6 @@ pub fn run(what: &What) -> Result<()> {
         What::Material(a) => crate::bench::material::run(a),
         What::Fe(a) => crate::bench::fe::run(a),
         What::Wear(a) => crate::bench::wear::run(a),
+        What::Runin(a) => crate::bench::runin::run(a),
     }
 }

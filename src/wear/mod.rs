@@ -22,5 +22,6 @@ pub use energy::FrictionalEnergy;
 pub use error::RemeshError;
 pub use law::{NodalLaw, WearLaw, WearLawError};
 pub use remesh::{
-    tributary_lengths, FreeEdges, InnerRule, Moved, NodalWear, RemeshParams, Remesher,
+    tributary_lengths, FreeEdges, InnerRule, Moved, NodalWear, NormalFrame, RemeshParams,
+    Remesher,
 };

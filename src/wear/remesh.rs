@@ -150,6 +150,21 @@ pub enum InnerRule {
     Displacements,
 }
 
+/// Configuration in which the contact-node normals of Eq. 51 are averaged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NormalFrame {
+    /// The current configuration `x_cur` (Eq. 51 as written; the paper's
+    /// pre-conditioned blocks rotate little at their edges).
+    Current,
+    /// The reference configuration `x_ref`: the pull-back of a worn layer
+    /// of the current surface is a layer along the reference normal
+    /// (Nanson, N ∝ Fᵀ n), whereas the current normal applied to reference
+    /// positions adds a spurious tangential slide, and points outwards
+    /// where the edge has rotated by more than 90° (the leading edge of a
+    /// sharp-edged block rolling onto the counter surface).
+    Reference,
+}
+
 /// Parameters of the re-meshing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RemeshParams {
@@ -167,6 +182,8 @@ pub struct RemeshParams {
     pub free_edges: FreeEdges,
     /// What Eq. 54 is solved for.
     pub inner: InnerRule,
+    /// Where the normals of Eq. 51 are taken.
+    pub normals: NormalFrame,
 }
 
 impl Default for RemeshParams {
@@ -179,6 +196,7 @@ impl Default for RemeshParams {
             min_scaled_jacobian: 0.2,
             free_edges: FreeEdges::ElementEdges,
             inner: InnerRule::Positions,
+            normals: NormalFrame::Current,
         }
     }
 }
@@ -584,7 +602,11 @@ impl Remesher {
                 v.to_vec(),
             ),
         };
-        let normals = averaged_normals(x_cur, &self.worn_faces, &self.worn);
+        let frame = match self.params.normals {
+            NormalFrame::Current => x_cur,
+            NormalFrame::Reference => x_ref,
+        };
+        let normals = averaged_normals(frame, &self.worn_faces, &self.worn);
         let mut dir = vec![[0.0; 2]; self.worn.len()];
         for (k, n) in normals.iter().enumerate() {
             if h[k] > 0.0 {
