@@ -165,12 +165,8 @@ impl Setup {
 
     /// The five steps of Table 4 on `mesh` (F = p A with A its top length).
     pub fn steps(&self, mesh: &QuadMesh) -> Result<Vec<Step>> {
-        let mut program = defaults::program(
-            &self.rig,
-            self.pressure_mpa,
-            self.velocity_mm_s,
-            self.mu_sp,
-        );
+        let mut program =
+            defaults::program(&self.rig, self.pressure_mpa, self.velocity_mm_s, self.mu_sp);
         program.area_mm = Model::block(mesh, self.material.as_ref())?.top_length();
         Ok(program.steps())
     }
@@ -437,7 +433,10 @@ pub fn run_in(
     let (mut lead, mut trail) = ((0.0, 0usize), (0.0, 0usize));
     if let Some(first) = outcome.runs.first() {
         for (k, n) in first.nodes.iter().enumerate() {
-            let touched = outcome.runs.iter().any(|r| r.nodes[k].frictional_power > 0.0);
+            let touched = outcome
+                .runs
+                .iter()
+                .any(|r| r.nodes[k].frictional_power > 0.0);
             if !touched {
                 continue;
             }
@@ -535,7 +534,8 @@ fn write_out(dir: &Path, r: &RunIn) -> Result<()> {
         let c = crate::mesh::outline(m)
             .ok_or_else(|| Error::stage("bench runin", "the mesh has no single closed boundary"))?;
         let p = dir.join(format!("contour_run_{}.csv", k + 1));
-        std::fs::write(&p, crate::io::write_contour_csv(&c, Some(6))).map_err(|e| Error::io(&p, e))?;
+        std::fs::write(&p, crate::io::write_contour_csv(&c, Some(6)))
+            .map_err(|e| Error::io(&p, e))?;
     }
     let mut s = String::from("run,x_mm,y_mm,a0_mm,frictional_power,wear_depth_mm\n");
     for row in &r.rows {
@@ -564,7 +564,11 @@ pub fn run(args: &Args) -> Result<()> {
         setup.normals = NormalFrame::Current;
     }
     let [l, h] = BLOCK_MM;
-    let runs = if args.quick { args.runs.min(8) } else { args.runs };
+    let runs = if args.quick {
+        args.runs.min(8)
+    } else {
+        args.runs
+    };
     println!(
         "treadwear bench runin ({} {}: p = {} MPa, v = {} mm/s, mu_sp = {:.4}; k_w = {} x {:.4e} = {:.4e} mm^2/N; {}x{} elements; spread {} mm; post-processing re-meshing, {:?} normals)",
         args.campaign.display(),
@@ -602,7 +606,10 @@ pub fn run(args: &Args) -> Result<()> {
                 }
             }
             chosen.ok_or_else(|| {
-                Error::stage("bench runin", format!("no edge radius of {RADII_MM:?} mm runs"))
+                Error::stage(
+                    "bench runin",
+                    format!("no edge radius of {RADII_MM:?} mm runs"),
+                )
             })?
         }
     };

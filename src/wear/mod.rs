@@ -22,6 +22,5 @@ pub use energy::FrictionalEnergy;
 pub use error::RemeshError;
 pub use law::{NodalLaw, WearLaw, WearLawError};
 pub use remesh::{
-    tributary_lengths, FreeEdges, InnerRule, Moved, NodalWear, NormalFrame, RemeshParams,
-    Remesher,
+    tributary_lengths, FreeEdges, InnerRule, Moved, NodalWear, NormalFrame, RemeshParams, Remesher,
 };
