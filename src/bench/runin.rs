@@ -9,22 +9,30 @@
 //!   set `leading` at min x, so the counter surface moves in +x). The sharp
 //!   rectangle folds through itself at its leading corner in the sand-paper
 //!   step (Sec. 3.3.1, Fig. 17a; [`crate::fe::FeError::BoundaryFold`]); the
-//!   benchmark first scans r and reports the smallest radius the solver
-//!   carries through one whole run.
+//!   benchmark first scans r and takes the smallest radius whose run gets
+//!   through the sand-paper step with the contact on the bottom and its arcs
+//!   ([`one_run_ok`]: at r = 0.3 and 0.5 mm on 32 x 8 elements the leading
+//!   face rolls onto the counter surface, a fold the boundary check cannot
+//!   see).
 //! * **The run-in.** Repeated runs of the five steps of Table 4 with
 //!   post-processing re-meshing (Section 2.4.1): nodal frictional energy
 //!   over the sand-paper step (Eq. 47), its rate (Eq. 49), the nodal wear of
 //!   the law V̇ = k_w Ḋ^a_w (Eq. 42) on the fixed reference tributary length
-//!   A0 (Eq. 50), the mesh moved (Eq. 51-56). k_w is the campaign's fitted
-//!   linear law times an acceleration factor, so that the run-in
-//!   that takes the rig many runs happens in 20 (default factor 3).
+//!   A0 (Eq. 50), the mesh moved (Eq. 51-56) against the *reference*
+//!   normals ([`NormalFrame::Reference`]: with the current ones the rotated
+//!   leading corner is moved out of the block and folds in run 5). k_w is
+//!   the campaign's fitted linear law times an acceleration factor, so
+//!   that the run-in that takes the rig many runs happens in 20 (default
+//!   factor 3).
 //! * **Per run** it prints the peak-to-mean ratio of the frictional power
 //!   density q_i = Ḋ_s,i / A0_i (Eq. 49-50) over the nodes in sliding
 //!   contact, the same ratio of the contact pressure σ_N,i = F_N,i / A_i at
 //!   the last increment of the sand-paper step (a second FE pass of the run's
 //!   block, the solver's [`crate::fe::Observer`]), the wear volume of the
-//!   run, the largest wear depth, and the smoothness figure
-//!   max_i |q_{i+1} − q_i| / q̄ (neighbours along x).
+//!   run, the largest wear depth, the smoothness figure
+//!   max_i |q_{i+1} − q_i| / q̄ (neighbours along x), and the peak-to-mean
+//!   ratio of the wear depth ([`wear_peak`]: the power smoothed over the
+//!   spreading length, free of the single-node peak at the contact edge).
 //! * **Fig. 18.** The unworn block against the pre-conditioned one
 //!   ([`crate::bench::fe::preconditioned_mesh`]) on the same grid: where the
 //!   power peaks, its peak-to-mean ratio and smoothness; after the run-in the
