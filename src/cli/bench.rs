@@ -19,6 +19,8 @@ pub enum What {
     Wear(crate::bench::wear::Args),
     /// Mesh independence and wear-profile convergence of the wear test.
     WearMesh(crate::bench::wear_mesh::Args),
+    /// Run-in of an unworn block with rounded edges (beyond the paper).
+    Runin(crate::bench::runin::Args),
 }
 
 /// Run `treadwear bench`.
@@ -31,5 +33,6 @@ pub fn run(what: &What) -> Result<()> {
         What::Fe(a) => crate::bench::fe::run(a),
         What::Wear(a) => crate::bench::wear::run(a),
         What::WearMesh(a) => crate::bench::wear_mesh::run(a),
+        What::Runin(a) => crate::bench::runin::run(a),
     }
 }
