@@ -88,6 +88,7 @@ fn small_test(algorithm: Algorithm, runs: usize) -> (QuadMesh, WearTest) {
         },
         pp_substeps: 4,
         spread_mm: 1.0,
+        steady: None,
     };
     (mesh, test)
 }

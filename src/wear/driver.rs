@@ -34,11 +34,18 @@
 //!   meshing does without re-mapping. Wear left over at the end of the
 //!   step is applied after the run.
 //!
+//! * **Steady-state extrapolation** (`steady`, post-processing only, off
+//!   by default; [`super::steady`]): once the nodal frictional power
+//!   (Eq. 49) of the sand-paper step has converged over a window, the run
+//!   stops there and the rest of the step's energy (Eq. 47) is the steady
+//!   power times the remaining time.
+//!
 //! The stage keeps no clock: the caller times the runs through `on_run`.
 
 use super::error::RemeshError;
 use super::law::WearLaw;
 use super::remesh::{NodalWear, RemeshParams, Remesher};
+use super::steady::{SteadyPower, SteadyWindow};
 use crate::fe::{
     Action, FeError, IncrementRecord, Model, Observer, Params, Solver, State, Step, Topology,
 };
@@ -88,6 +95,10 @@ pub struct WearTest {
     /// worn boundary before a move ([`spread_volumes`]); 0 applies them
     /// node by node as the paper does.
     pub spread_mm: f64,
+    /// Post-processing: stop the sand-paper step once its nodal power is
+    /// steady and integrate the rest from the steady power (Eq. 47-49,
+    /// [`super::steady`]); `None` simulates the whole step.
+    pub steady: Option<SteadyWindow>,
 }
 
 /// Nodal figures of one run (the data of Fig. 18).
@@ -133,6 +144,11 @@ pub struct RunRecord {
     pub newton_iterations: usize,
     /// Mesh updates of the run (1 for post-processing).
     pub mesh_updates: usize,
+    /// With [`WearTest::steady`]: the time into the sand-paper step (s)
+    /// from which its frictional energy was extrapolated from the steady
+    /// nodal power instead of simulated; `None` if the whole step was
+    /// simulated.
+    pub extrapolated_from_s: Option<f64>,
     /// Per contact candidate.
     #[serde(skip)]
     pub nodes: Vec<NodalWearRecord>,
@@ -193,6 +209,15 @@ pub fn run_wear_test(
     }
     if let Algorithm::Adaptive { update_every: 0 } = test.algorithm {
         return Err(WearError::Invalid("update_every must be >= 1".into()));
+    }
+    if let Some(w) = &test.steady {
+        if !matches!(test.algorithm, Algorithm::PostProcessing) {
+            return Err(WearError::Invalid(
+                "steady-state extrapolation is an option of post-processing re-meshing only (adaptive meshing moves the mesh inside the step: simulate the whole step)".into(),
+            ));
+        }
+        w.check(&test.steps[test.wear_step])
+            .map_err(WearError::Invalid)?;
     }
     if !(test.density_g_per_mm3 > 0.0 && test.density_g_per_mm3.is_finite()) {
         return Err(WearError::Invalid(format!(
@@ -471,14 +496,29 @@ fn one_run(
     let a0 = crate::wear::remesh::tributary_lengths(mesh, &mesh.nodes, worn);
     let t_wear = test.steps[test.wear_step].duration_s;
     let area_before = mesh_area(mesh, &mesh.nodes);
+    let mut extrapolated_from_s = None;
     let (outcome, energy, volume, moved, updates) = match test.algorithm {
         Algorithm::PostProcessing => {
-            let mut energy = super::FrictionalEnergy::for_steps(&[test.wear_step]);
-            let out = solver.drive(&test.steps, solver.initial_state(), None, &mut energy);
+            let (out, d) = match test.steady {
+                None => {
+                    let mut energy = super::FrictionalEnergy::for_steps(&[test.wear_step]);
+                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut energy);
+                    let d: Vec<f64> = energy.per_node().into_iter().map(|(_, di)| di).collect();
+                    (out, d)
+                }
+                Some(window) => {
+                    let step = &test.steps[test.wear_step];
+                    let mut watch = SteadyPower::new(window, test.wear_step, step);
+                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut watch);
+                    // The only stop is the watcher's, in the wear step (the
+                    // last one): the state at the stop is the run's end.
+                    extrapolated_from_s = watch.steady().map(|s| s.from_s);
+                    (out, watch.energies())
+                }
+            };
             if let Some(e) = out.failure.clone() {
                 return Err(fe(e));
             }
-            let d: Vec<f64> = energy.per_node().into_iter().map(|(_, di)| di).collect();
             let v: Vec<f64> = d
                 .iter()
                 .zip(&a0)
@@ -575,6 +615,7 @@ fn one_run(
         increments: outcome.steps.iter().map(|s| s.increments).sum(),
         newton_iterations: outcome.steps.iter().map(|s| s.newton_iterations).sum(),
         mesh_updates: updates,
+        extrapolated_from_s,
         nodes,
     };
     Ok((record, moved))

@@ -6,6 +6,7 @@
 //! * [`law`]: the wear law V̇ = k_w Ḋ^a_w (Eq. 42) and its nodal forms.
 //! * [`driver`]: the multi-run wear test with post-processing re-meshing
 //!   or adaptive meshing (Section 2.4).
+//! * [`steady`]: the steady-state extrapolation of the sand-paper step.
 //! * [`remesh`]: moving the block mesh by given nodal wear (Eq. 50-58):
 //!   contact, free boundary and inner nodes, and the mesh check.
 
@@ -14,6 +15,7 @@ pub mod energy;
 mod error;
 pub mod law;
 pub mod remesh;
+pub mod steady;
 
 pub use driver::{
     run_wear_test, Algorithm, NodalWearRecord, RunRecord, WearError, WearOutcome, WearTest,
@@ -24,3 +26,4 @@ pub use law::{NodalLaw, WearLaw, WearLawError};
 pub use remesh::{
     tributary_lengths, FreeEdges, InnerRule, Moved, NodalWear, RemeshParams, Remesher,
 };
+pub use steady::{SteadyPower, SteadyWindow};
