@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::fe::Params;
 use crate::pipeline::wear::{wear, LawSource, WearRequest};
-use crate::wear::{Algorithm, NodalLaw};
+use crate::wear::{Algorithm, NodalLaw, SteadyWindow};
 use std::path::PathBuf;
 
 /// Arguments of `treadwear wear`.
@@ -45,6 +45,18 @@ pub struct Args {
     /// boundary before the mesh moves (0: node by node, as the paper).
     #[arg(long, default_value_t = 1.0)]
     pub spread_mm: f64,
+    /// With --algorithm pp: steady-state extrapolation of the sand-paper
+    /// step. Once its nodal frictional power changes by less than TOL
+    /// (relative) over the window, the rest of the track is integrated from
+    /// the steady power instead of simulated (docs/wear.md).
+    #[arg(long, value_name = "TOL")]
+    pub steady: Option<f64>,
+    /// With --steady: sliding distance the window covers (mm; default 5).
+    #[arg(long, value_name = "MM", requires = "steady")]
+    pub steady_window_mm: Option<f64>,
+    /// With --steady: converged increments the window holds (default 3, >= 2).
+    #[arg(long, value_name = "N", requires = "steady")]
+    pub steady_increments: Option<usize>,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -69,6 +81,51 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
         _ => Algorithm::PostProcessing,
+    };
+    let steady = match args.steady {
+        None => None,
+        Some(tol) => {
+            let d = SteadyWindow::default();
+            let w = SteadyWindow {
+                tol,
+                window_mm: args.steady_window_mm.unwrap_or(d.window_mm),
+                increments: args.steady_increments.unwrap_or(d.increments),
+            };
+            let bad = |name: &str, value: String, reason: &str| Error::Argument {
+                name: name.into(),
+                value,
+                reason: reason.into(),
+            };
+            if !matches!(algorithm, Algorithm::PostProcessing) {
+                return Err(bad(
+                    "--steady",
+                    tol.to_string(),
+                    "is an option of --algorithm pp only (adaptive meshing moves the mesh inside the step)",
+                ));
+            }
+            if !(w.tol >= 0.0 && w.tol.is_finite()) {
+                return Err(bad(
+                    "--steady",
+                    tol.to_string(),
+                    "must be a finite tolerance >= 0",
+                ));
+            }
+            if !(w.window_mm >= 0.0 && w.window_mm.is_finite()) {
+                return Err(bad(
+                    "--steady-window-mm",
+                    w.window_mm.to_string(),
+                    "must be a length >= 0 in mm",
+                ));
+            }
+            if w.increments < 2 {
+                return Err(bad(
+                    "--steady-increments",
+                    w.increments.to_string(),
+                    "must be >= 2",
+                ));
+            }
+            Some(w)
+        }
     };
     let stage = args.params.read()?;
     let law = match (&args.wear, args.k_w) {
@@ -102,6 +159,7 @@ pub fn run(args: &Args) -> Result<()> {
         },
         solver,
         spread_mm: args.spread_mm,
+        steady,
         out: args.out.clone(),
     };
     let r = wear(&req)?;
@@ -140,6 +198,28 @@ pub fn run(args: &Args) -> Result<()> {
             x.min_scaled_jacobian,
             x.increments,
             run.wall_s
+        );
+    }
+    if let Some(w) = &r.steady {
+        let from: Vec<f64> = r
+            .runs
+            .iter()
+            .filter_map(|x| x.record.extrapolated_from_s)
+            .collect();
+        let lo = from.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = from.iter().copied().fold(0.0, f64::max);
+        println!(
+            "steady-state extrapolation (tol {}, window {} mm / {} increments): {} of {} runs extrapolated{}",
+            w.tol,
+            w.window_mm,
+            w.increments,
+            from.len(),
+            r.runs.len(),
+            if from.is_empty() {
+                String::new()
+            } else {
+                format!(", the sand-paper step simulated to {lo:.4}-{hi:.4} s")
+            }
         );
     }
     println!(

@@ -20,8 +20,8 @@ use crate::fe::{Model, Params};
 use crate::io::OutDir;
 use crate::mesh::{outline, write_vtu, QuadMesh};
 use crate::wear::{
-    run_wear_test, Algorithm, FreeEdges, InnerRule, NodalLaw, RemeshParams, RunRecord, WearLaw,
-    WearTest,
+    run_wear_test, Algorithm, FreeEdges, InnerRule, NodalLaw, RemeshParams, RunRecord,
+    SteadyWindow, WearLaw, WearTest,
 };
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -61,6 +61,9 @@ pub struct WearRequest {
     /// Length over which the nodal wear is spread along the worn boundary
     /// (mm; 0 = node by node, see [`crate::wear::driver::spread_volumes`]).
     pub spread_mm: f64,
+    /// Steady-state extrapolation of the sand-paper step (post-processing
+    /// only; `None`: the whole step is simulated).
+    pub steady: Option<SteadyWindow>,
     /// Output folder.
     pub out: PathBuf,
 }
@@ -78,6 +81,8 @@ pub struct WearReport {
     pub algorithm: Algorithm,
     pub wear_law: LawReport,
     pub spread_mm: f64,
+    /// The steady-state extrapolation used, if any.
+    pub steady: Option<SteadyWindow>,
     pub pressure_mpa: f64,
     pub velocity_mm_s: f64,
     pub mu_sp: f64,
@@ -225,6 +230,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         },
         pp_substeps: 10,
         spread_mm: req.spread_mm,
+        steady: req.steady,
     };
     let out = OutDir::new(&req.out)?;
     let t0 = std::time::Instant::now();
@@ -295,6 +301,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         test: req.test.clone(),
         algorithm: req.algorithm,
         spread_mm: req.spread_mm,
+        steady: req.steady,
         wear_law: LawReport {
             k_w,
             a_w,
