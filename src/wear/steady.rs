@@ -72,7 +72,7 @@ impl SteadyWindow {
                 self.increments
             ));
         }
-        if step.a_mm_s2 != 0.0 || !(step.v0_mm_s > 0.0) {
+        if step.a_mm_s2 != 0.0 || step.v0_mm_s.is_nan() || step.v0_mm_s <= 0.0 {
             return Err(format!(
                 "steady-state extrapolation needs constant sliding in step {:?} (v0 = {} mm/s, a = {} mm/s^2)",
                 step.name, step.v0_mm_s, step.a_mm_s2
@@ -163,7 +163,7 @@ impl SteadyPower {
         }
         let norm = |v: &mut dyn Iterator<Item = f64>| v.map(|x| x * x).sum::<f64>().sqrt();
         let nk = norm(&mut last.p.iter().copied());
-        if !(nk > 0.0) {
+        if nk.is_nan() || nk <= 0.0 {
             return None;
         }
         let steady = self
