@@ -6,11 +6,14 @@
 //! reports PP 62 % and 40 % cheaper), the cumulative mass against the closed
 //! form `runs · ρ k_w μ_sp p A L_sp` of steady sliding, and PP against AM
 //! (mass, final contour). The wear law is the campaign's linear
-//! relative-error fit, as `treadwear wear` uses by default.
+//! relative-error fit, as `treadwear wear` uses by default. Then the speed
+//! option: PP with the steady-state extrapolation of the sand-paper step
+//! ([`crate::wear::steady`], default window) against full PP: wall time,
+//! speed-up, cumulative mass error (threshold 0.5 %), contour RMS.
 
 use crate::error::{Error, Result};
 use crate::pipeline::wear::{wear, LawSource, WearReport, WearRequest};
-use crate::wear::{Algorithm, NodalLaw};
+use crate::wear::{Algorithm, NodalLaw, SteadyWindow};
 use std::path::PathBuf;
 
 /// Arguments of `treadwear bench wear`.
@@ -72,26 +75,29 @@ pub fn run(args: &Args) -> Result<()> {
         "gap",
         "min SJ"
     );
+    let mut speed = Vec::new();
     for test in &campaign.tests {
+        let request = |algorithm, steady, out: &PathBuf| WearRequest {
+            mesh: mesh.clone(),
+            mesh_source: "pre-conditioned 32x8".into(),
+            campaign: args.campaign.clone(),
+            test: test.clone(),
+            algorithm,
+            runs: args.runs,
+            law: LawSource::Fit,
+            nodal_law: NodalLaw::Density,
+            solver: crate::fe::Params::default(),
+            spread_mm: args.spread_mm,
+            steady,
+            out: out.clone(),
+        };
         let mut reports: Vec<(WearReport, PathBuf)> = Vec::new();
         for (name, algorithm) in [
             ("pp", Algorithm::PostProcessing),
             ("am", Algorithm::Adaptive { update_every: 1 }),
         ] {
             let out = scratch.join(format!("{test}-{name}"));
-            let req = WearRequest {
-                mesh: mesh.clone(),
-                mesh_source: "pre-conditioned 32x8".into(),
-                campaign: args.campaign.clone(),
-                test: test.clone(),
-                algorithm,
-                runs: args.runs,
-                law: LawSource::Fit,
-                nodal_law: NodalLaw::Density,
-                solver: crate::fe::Params::default(),
-                spread_mm: args.spread_mm,
-                out: out.clone(),
-            };
+            let req = request(algorithm, None, &out);
             let r = match wear(&req) {
                 Ok(r) => r,
                 Err(e) => {
@@ -158,6 +164,53 @@ pub fn run(args: &Args) -> Result<()> {
                 100.0 * (1.0 - pp.total_wall_s / am.total_wall_s)
             );
         }
+        // The speed option against full PP (the first report, if PP ran).
+        let Some((pp, pp_dir)) = reports
+            .first()
+            .filter(|(r, _)| r.algorithm == Algorithm::PostProcessing)
+        else {
+            continue;
+        };
+        let w = SteadyWindow::default();
+        let out = scratch.join(format!("{test}-pp-steady"));
+        let line = match wear(&request(Algorithm::PostProcessing, Some(w), &out)) {
+            Err(e) => format!("{test:<12} PP steady: failed: {e}"),
+            Ok(st) => {
+                let cum = |r: &WearReport| {
+                    r.runs
+                        .last()
+                        .map_or(0.0, |x| x.record.cumulative_mass_loss_mg)
+                };
+                let incr =
+                    |r: &WearReport| r.runs.iter().map(|x| x.record.increments).sum::<usize>();
+                let err = 100.0 * (cum(&st) / cum(pp) - 1.0);
+                let from = st.runs.iter().filter_map(|x| x.record.extrapolated_from_s);
+                format!(
+                    "{:<12} PP steady (tol {:e}, {} mm/{} incr): {:.2} s vs {:.2} s, speed-up {:.2}x, incr {} vs {}, {}/{} runs extrapolated (from <= {:.3} s of {:.1} s), mass error {:+.4} % ({}), contour RMS vs full PP {:.2e} mm",
+                    test,
+                    w.tol,
+                    w.window_mm,
+                    w.increments,
+                    st.total_wall_s,
+                    pp.total_wall_s,
+                    pp.total_wall_s / st.total_wall_s,
+                    incr(&st),
+                    incr(pp),
+                    from.clone().count(),
+                    st.runs.len(),
+                    from.fold(0.0, f64::max),
+                    campaign.rig.abrasive_track_mm / st.velocity_mm_s,
+                    err,
+                    if err.abs() <= 0.5 { "<= 0.5 %: ok" } else { "> 0.5 %: FAILS" },
+                    contour_rms(&pp_dir.join("worn_contour.csv"), &out.join("worn_contour.csv"))?
+                )
+            }
+        };
+        speed.push(line);
+    }
+    println!("speed option: steady-state extrapolation of the sand-paper step vs full PP (threshold: mass error <= 0.5 %)");
+    for line in &speed {
+        println!("{line}");
     }
     println!(
         "closed form: runs x rho k_w (mu_sp p A L_sp)^a_w; the gap is the mu ramp at the start of the sand-paper step and the block's own shear (Eq. 47 integrates the nodal friction work, not mu F_N L)"
