@@ -192,6 +192,7 @@ impl Setup {
         )
         .map_err(|e| Error::stage("bench runin", e.to_string()))?;
         Ok(WearTest {
+            steady: None,
             wear_step: steps.len() - 1,
             steps,
             runs,

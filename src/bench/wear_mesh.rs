@@ -160,6 +160,7 @@ pub fn run_case(
     let before = crate::mesh::outline(&m)
         .ok_or_else(|| Error::stage("bench wear-mesh", "the mesh has no single closed boundary"))?;
     let report = wear(&WearRequest {
+        steady: None,
         mesh: m.clone(),
         mesh_source: format!("pre-conditioned {nx}x{ny}"),
         campaign: campaign.to_path_buf(),

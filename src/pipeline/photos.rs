@@ -141,7 +141,8 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
         );
     }
     if same.length_diff_mm > SAME_BLOCK_MAX_LENGTH_DIFF_MM
-        || !(same.upper_rms_mm <= SAME_BLOCK_MAX_UPPER_RMS_MM)
+        || same.upper_rms_mm.is_nan()
+        || same.upper_rms_mm > SAME_BLOCK_MAX_UPPER_RMS_MM
     {
         return Err(Error::stage(
             "photos",

@@ -236,6 +236,7 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
     let t = Instant::now();
     let wear_dir = dir.path("wear")?;
     let report: WearReport = wear(&WearRequest {
+        steady: None,
         mesh: quad.clone(),
         mesh_source: format!("mesh of the before contour of {}", test_dir.display()),
         campaign: job.campaign.clone(),
