@@ -89,6 +89,7 @@ pub fn run(args: &Args) -> Result<()> {
             solver: crate::fe::Params::default(),
             spread_mm: args.spread_mm,
             steady,
+            progress: None,
             out: out.clone(),
         };
         let mut reports: Vec<(WearReport, PathBuf)> = Vec::new();

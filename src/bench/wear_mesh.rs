@@ -161,6 +161,7 @@ pub fn run_case(
         .ok_or_else(|| Error::stage("bench wear-mesh", "the mesh has no single closed boundary"))?;
     let report = wear(&WearRequest {
         steady: None,
+        progress: None,
         mesh: m.clone(),
         mesh_source: format!("pre-conditioned {nx}x{ny}"),
         campaign: campaign.to_path_buf(),

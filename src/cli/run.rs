@@ -77,7 +77,7 @@ pub fn job(args: &Args) -> Result<RunJob> {
         job.jobs = j;
     }
     job.verbose = !args.quiet && !args.json;
-    let _ = std::io::stderr().is_terminal();
+    job.bars = job.verbose && std::io::stderr().is_terminal();
     Ok(job)
 }
 

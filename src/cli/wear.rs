@@ -160,6 +160,7 @@ pub fn run(args: &Args) -> Result<()> {
         solver,
         spread_mm: args.spread_mm,
         steady,
+        progress: None,
         out: args.out.clone(),
     };
     let r = wear(&req)?;

@@ -52,6 +52,9 @@ pub struct RunJob {
     pub jobs: usize,
     /// One line per finished stage on stderr.
     pub verbose: bool,
+    /// Progress bars on stderr (one per test: stage and run), drawn only
+    /// when stderr is a terminal.
+    pub bars: bool,
 }
 
 impl RunJob {
@@ -70,6 +73,7 @@ impl RunJob {
             spread_mm: 1.0,
             jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
             verbose: false,
+            bars: false,
         }
     }
 }
@@ -180,6 +184,16 @@ fn stage<T>(name: &str, r: Result<T>) -> Result<T> {
 
 /// Run one test into `job.out/<test>/`.
 pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
+    run_test_with(job, test, &indicatif::ProgressBar::hidden())
+}
+
+/// [`run_test`] with a progress bar (stage as its message, runs as its
+/// position); stage lines go through the bar so they do not tear it.
+pub fn run_test_with(
+    job: &RunJob,
+    test: &str,
+    bar: &indicatif::ProgressBar,
+) -> Result<TestSummary> {
     let t_all = Instant::now();
     let test_dir = job.campaign.join("tests").join(test);
     if !test_dir.is_dir() {
@@ -197,9 +211,14 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
     let mut walls = Vec::new();
     let say = |what: &str, line: String| {
         if job.verbose {
-            eprintln!("[{test}] {what}: {line}");
+            if bar.is_hidden() {
+                eprintln!("[{test}] {what}: {line}");
+            } else {
+                bar.println(format!("[{test}] {what}: {line}"));
+            }
         }
     };
+    bar.set_message("photos");
 
     let t = Instant::now();
     let (photos, pair) =
@@ -215,6 +234,7 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
         ),
     );
 
+    bar.set_message("mesh");
     let t = Instant::now();
     let mut params = MeshParams::default();
     params.seed.nx = job.nx;
@@ -233,10 +253,19 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
         ),
     );
 
+    bar.set_message("wear");
+    bar.set_length(job.runs.unwrap_or(inputs.runs as usize) as u64);
     let t = Instant::now();
     let wear_dir = dir.path("wear")?;
+    let run_bar = bar.clone();
     let report: WearReport = wear(&WearRequest {
         steady: None,
+        progress: Some(crate::pipeline::wear::Progress(std::sync::Arc::new(
+            move |run, runs| {
+                run_bar.set_length(runs as u64);
+                run_bar.set_position(run as u64);
+            },
+        ))),
         mesh: quad.clone(),
         mesh_source: format!("mesh of the before contour of {}", test_dir.display()),
         campaign: job.campaign.clone(),
@@ -265,6 +294,7 @@ pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
         ),
     );
 
+    bar.set_message("compare");
     let t = Instant::now();
     let sim_before = outline(&quad)
         .ok_or_else(|| Error::stage("compare", "the mesh has no single closed boundary"))?;
@@ -409,6 +439,16 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
     let jobs = job.jobs.max(1).min(tests.len());
     let next = std::sync::atomic::AtomicUsize::new(0);
+    let multi = indicatif::MultiProgress::with_draw_target(if job.bars {
+        indicatif::ProgressDrawTarget::stderr()
+    } else {
+        indicatif::ProgressDrawTarget::hidden()
+    });
+    let style = indicatif::ProgressStyle::with_template(
+        "{prefix:>12} {msg:<8} [{bar:30}] run {pos}/{len} {elapsed}",
+    )
+    .expect("a valid progress template")
+    .progress_chars("=> ");
     let results: std::sync::Mutex<Vec<(usize, Result<TestSummary>, f64)>> =
         std::sync::Mutex::new(Vec::new());
     std::thread::scope(|s| {
@@ -419,13 +459,26 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
                     break;
                 }
                 let t = Instant::now();
-                let r = run_test(job, &tests[k]);
+                let bar = if job.bars {
+                    multi.add(indicatif::ProgressBar::new(0))
+                } else {
+                    indicatif::ProgressBar::hidden()
+                };
+                bar.set_style(style.clone());
+                bar.set_prefix(tests[k].clone());
+                let r = run_test_with(job, &tests[k], &bar);
+                bar.finish_and_clear();
                 if job.verbose {
-                    match &r {
+                    let line = match &r {
                         Ok(_) => {
-                            eprintln!("[{}] done ({:.2} s)", tests[k], t.elapsed().as_secs_f64())
+                            format!("[{}] done ({:.2} s)", tests[k], t.elapsed().as_secs_f64())
                         }
-                        Err(e) => eprintln!("[{}] failed: {e}", tests[k]),
+                        Err(e) => format!("[{}] failed: {e}", tests[k]),
+                    };
+                    if job.bars {
+                        let _ = multi.println(line);
+                    } else {
+                        eprintln!("{line}");
                     }
                 }
                 results.lock().expect("a test thread panicked").push((

@@ -64,8 +64,20 @@ pub struct WearRequest {
     /// Steady-state extrapolation of the sand-paper step (post-processing
     /// only; `None`: the whole step is simulated).
     pub steady: Option<SteadyWindow>,
+    /// Called after every completed run with (run, runs).
+    pub progress: Option<Progress>,
     /// Output folder.
     pub out: PathBuf,
+}
+
+/// A progress callback: `(completed run, runs)`.
+#[derive(Clone)]
+pub struct Progress(pub std::sync::Arc<dyn Fn(usize, usize) + Send + Sync>);
+
+impl std::fmt::Debug for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Progress")
+    }
 }
 
 /// `wear.json`.
@@ -246,6 +258,9 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
     let mut write_err: Option<Error> = None;
     let track = campaign.rig.abrasive_track_mm;
     let mut per_run = |r: &RunRecord, mesh: &QuadMesh| {
+        if let Some(p) = &req.progress {
+            (p.0)(r.run, test.runs);
+        }
         let now = std::time::Instant::now();
         walls.push((now - last).as_secs_f64());
         last = now;
