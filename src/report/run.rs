@@ -16,11 +16,11 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-const STYLE: &str = "<style>body{font-family:system-ui,sans-serif;max-width:1150px;margin:1em auto;padding:0 1em;color:#222}\
+const STYLE: &str = "<style>body{font-family:system-ui,sans-serif;max-width:1200px;margin:1em auto;padding:0 1em;color:#222}\
 h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:2px;margin-top:1.6em}\
 table{border-collapse:collapse;margin:0.5em 0}td,th{padding:3px 10px;text-align:left;border-bottom:1px solid #eee}\
 th{background:#f4f4f4}td.n{text-align:right;font-variant-numeric:tabular-nums}\
-figure{margin:0.8em 0;display:inline-block;vertical-align:top}figcaption{font-size:0.9em;color:#555;max-width:560px}\
+figure{margin:0.8em 1em 0.8em 0;display:inline-block;vertical-align:top}figcaption{font-size:0.9em;color:#555;max-width:540px}\
 img{max-width:100%;border:1px solid #ccc}.fail{color:#b00}.ok{color:#070}</style>";
 
 fn page(title: &str, body: &str) -> String {
@@ -55,7 +55,7 @@ fn plot(title: &str, x: &str, y: &str, s: Vec<Series>) -> String {
         y_scale: Scale::Linear,
         series: s,
     }
-    .to_svg(560.0, 360.0)
+    .to_svg(540.0, 340.0)
 }
 
 /// The mesh as SVG (equal axes).
