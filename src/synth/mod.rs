@@ -19,12 +19,15 @@
 //! - [`imaging`], [`optics`], [`sensor`]: a second, physically different
 //!   imaging chain (linear light, PSF, lens distortion, tone curve, Bayer
 //!   sensor, 4:2:0 JPEG) for the [`holdout`] cases.
+//! - [`experiment`]: the synthetic experiment with a known answer: the after
+//!   photo drawn from the project's own wear simulation with a declared law.
 //! - [`campaign`]: friction and wear characteristics, material file and
 //!   validation tests of a sample campaign (`docs/formats.md`).
 //!
 //! The random draws come from the crate's generator, [`crate::rng::Rng`].
 
 pub mod campaign;
+pub mod experiment;
 pub mod holdout;
 pub mod imaging;
 pub mod noise;
@@ -42,7 +45,7 @@ pub mod truth;
 
 pub use holdout::{cases, find_case, holdout_cases, CaseSet};
 pub use imaging::Imaging;
-pub use render::{render_pair, SynthPair};
+pub use render::{render_pair, render_pair_with_after, SynthPair};
 pub use spec::{bench_case, bench_cases, CaseSpec, FIELD_MM};
 pub use transform::Mat3;
 pub use truth::Truth;

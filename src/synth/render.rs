@@ -21,7 +21,7 @@ use super::imaging;
 use super::nuisance::{expose, gaussian_blur_rgb, jpeg_round_trip};
 use super::scene::Scene;
 use super::shading::{shade_photo, Shaded, Shading};
-use super::shape::{block_shapes, Bottom, ShapeParams};
+use super::shape::{block_shapes, polygon_area, BlockShapes, Bottom, ShapeParams};
 use super::spec::CaseSpec;
 use super::transform::{apply, mat_mul, similarity_about, Mat3};
 use super::truth::Truth;
@@ -77,20 +77,102 @@ fn camera_change(spec: &CaseSpec) -> Mat3 {
     )
 }
 
-/// Render the pair and its truth. Deterministic for a given spec.
-pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
-    spec.validate()?;
-    let shapes = block_shapes(&ShapeParams {
+/// The analytic outlines of `spec` ([`block_shapes`] with the spec's
+/// length, height, wear scale, particles and seed).
+pub fn spec_shapes(spec: &CaseSpec) -> Result<BlockShapes> {
+    block_shapes(&ShapeParams {
         length_mm: spec.block_length_mm,
         height_mm: spec.block_height_mm,
         wear_depth_mm: spec.wear_depth_mm,
         particles: spec.particles,
         seed: spec.seed,
-    })?;
+    })
+}
+
+/// Render the pair and its truth. Deterministic for a given spec.
+pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
+    spec.validate()?;
+    let shapes = spec_shapes(spec)?;
+    render_shapes(spec, &shapes)
+}
+
+/// Render the pair with a given worn outline instead of the analytic one:
+/// the before photo is exactly that of [`render_pair`] (same scene, camera,
+/// nuisances and seed), the after photo shows `after_mm` (a closed
+/// counter-clockwise polyline in the block frame, mm) through the same
+/// after camera and imaging chain, without stuck particles. The truth's
+/// `after_contour_mm` is `after_mm`, its worn area and mass loss are from
+/// the exact before area minus the polygon area of `after_mm`, and the
+/// weighed mass loss is that mass (no centre excess).
+///
+/// This is how the synthetic experiment with a known answer is made
+/// ([`super::experiment`]): `after_mm` is the worn outline of the
+/// project's own wear simulation, so the photo chain sees exactly the
+/// simulated wear (Section 3.3.3 compares exactly these two).
+///
+/// Refused: a spec with `particles > 0` (the crumbs sit on the analytic
+/// worn bottom), a non-zero `center_excess` (there is no centre in a
+/// simulated 2D profile) or `shadow` (the shadow follows the analytic
+/// bottom).
+pub fn render_pair_with_after(spec: &CaseSpec, after_mm: &[[f64; 2]]) -> Result<SynthPair> {
+    spec.validate()?;
+    let refuse = |name: &str, value: String, reason: &str| {
+        Err(crate::error::Error::Argument {
+            name: name.into(),
+            value,
+            reason: format!("case '{}': {reason}", spec.name),
+        })
+    };
+    if spec.particles > 0 {
+        return refuse(
+            "particles",
+            spec.particles.to_string(),
+            "must be 0 with a given worn outline (particles sit on the analytic worn bottom)",
+        );
+    }
+    if spec.center_excess != 0.0 {
+        return refuse(
+            "center_excess",
+            spec.center_excess.to_string(),
+            "must be 0 with a given worn outline",
+        );
+    }
+    if spec.shadow {
+        return refuse(
+            "shadow",
+            "true".into(),
+            "must be off with a given worn outline (the shadow follows the analytic bottom)",
+        );
+    }
+    if after_mm.len() < 3 || after_mm.iter().flatten().any(|v| !v.is_finite()) {
+        return refuse(
+            "after outline",
+            format!("{} points", after_mm.len()),
+            "needs at least 3 finite points",
+        );
+    }
+    let mut shapes = spec_shapes(spec)?;
+    let area = polygon_area(after_mm);
+    if area <= 0.0 {
+        return refuse(
+            "after outline",
+            format!("signed area {area}"),
+            "must be counter-clockwise (positive area)",
+        );
+    }
+    shapes.after_poly = after_mm.to_vec();
+    shapes.after_area = area;
+    shapes.particles.clear();
+    render_shapes(spec, &shapes)
+}
+
+/// Render both photos of `shapes` (before outline, after outline and
+/// particles as polylines; the exact areas as given) and the truth.
+fn render_shapes(spec: &CaseSpec, shapes: &BlockShapes) -> Result<SynthPair> {
     let to_before = before_camera(spec);
     let b2a = camera_change(spec);
     let to_after = mat_mul(&b2a, &to_before);
-    let scene = Scene::new(spec, &shapes);
+    let scene = Scene::new(spec, shapes);
     // the lens distorts where the edges are in the photos (holdout only)
     let lens = spec
         .imaging
@@ -156,6 +238,7 @@ pub fn render_pair(spec: &CaseSpec) -> Result<SynthPair> {
         image_size_px: spec.image_size(),
         spec: spec.clone(),
         lens,
+        simulation: None,
     };
     Ok(SynthPair {
         before,

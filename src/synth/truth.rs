@@ -63,6 +63,11 @@ pub struct Truth {
     /// Not written when `None`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lens: Option<Lens>,
+    /// The wear simulation whose worn outline the after photo shows (a
+    /// synthetic experiment, [`super::experiment`]); `None` for the
+    /// analytic worn shapes, and then not written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<super::experiment::SimulatedWear>,
 }
 
 impl Truth {
