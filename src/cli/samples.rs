@@ -1,17 +1,22 @@
 //! `treadwear samples`.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::pipeline::samples;
+use crate::pipeline::wear::LawSource;
 use crate::synth::campaign::{LAB_A_PX_PER_MM, LAB_A_SEED};
 use crate::synth::CaseSet;
 use std::path::PathBuf;
 
 /// Arguments of `treadwear samples`.
 #[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Args {
+    /// `experiment`: a synthetic experiment with a known answer instead.
+    #[command(subcommand)]
+    pub command: Option<Sub>,
     /// Output folder (written atomically: nothing appears if anything fails).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required = true)]
+    pub out: Option<PathBuf>,
     /// Campaign to generate.
     #[arg(long, default_value = "lab-a")]
     pub campaign: String,
@@ -35,17 +40,121 @@ pub struct Args {
     pub set: CaseSet,
 }
 
+/// Subcommands of `treadwear samples`.
+#[derive(Debug, clap::Subcommand)]
+pub enum Sub {
+    /// A synthetic experiment with a known answer: the after photo of each
+    /// test drawn from the project's own wear simulation (mesh 32 x 8 of the
+    /// truth before outline, the wear test with the declared law), written
+    /// as a campaign folder that `treadwear run` reads.
+    Experiment(ExperimentArgs),
+}
+
+/// Arguments of `treadwear samples experiment`.
+#[derive(Debug, clap::Args)]
+pub struct ExperimentArgs {
+    /// Source campaign, rendered by `treadwear samples` (its tests have truth.json).
+    #[arg(long, default_value = "samples/lab-a")]
+    pub campaign: PathBuf,
+    /// Only this test folder (repeatable; default: every test).
+    #[arg(long)]
+    pub test: Vec<String>,
+    /// Truth law k_w (mm^2/N, whole-block basis; default: fitted to the
+    /// campaign's wear.csv, the law `treadwear run` uses without --wear).
+    #[arg(long)]
+    pub k_w: Option<f64>,
+    /// Truth law a_w (default 1 with --k-w).
+    #[arg(long)]
+    pub a_w: Option<f64>,
+    /// Runs (default: `runs` of each test.toml).
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Mesh the simulation on the contour the photo chain measures on the
+    /// before photo (`photo`, what `treadwear run` meshes) or on the exact
+    /// truth outline (`truth`).
+    #[arg(long, value_enum, default_value = "photo")]
+    pub mesh_on: samples::ExperimentMesh,
+    /// Output campaign folder (written atomically).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
 /// Run `treadwear samples`.
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(Sub::Experiment(e)) = &args.command {
+        return run_experiment(e);
+    }
+    let out = args.out.as_ref().ok_or_else(|| Error::Argument {
+        name: "--out".into(),
+        value: String::new(),
+        reason: "an output folder is required".into(),
+    })?;
     let reports = if args.bench_cases {
         let cases = samples::select_cases(&args.cases, args.set)?;
-        samples::write_bench_cases(&args.out, &cases)?
+        samples::write_bench_cases(out, &cases)?
     } else {
         let c = samples::campaign_spec(&args.campaign, args.seed, args.px_per_mm)?;
-        samples::write_campaign(&args.out, &c)?
+        samples::write_campaign(out, &c)?
     };
     print_reports(&reports);
-    println!("wrote {}", args.out.display());
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// Run `treadwear samples experiment`: one line per test with the truth
+/// law, the simulated and the photo-area mass loss.
+fn run_experiment(a: &ExperimentArgs) -> Result<()> {
+    let mut job = samples::ExperimentJob::new(&a.campaign, &a.out);
+    job.tests = a.test.clone();
+    job.runs = a.runs;
+    job.mesh_on = a.mesh_on;
+    job.law = match (a.k_w, a.a_w) {
+        (Some(k_w), a_w) => LawSource::Values {
+            k_w,
+            a_w: a_w.unwrap_or(1.0),
+        },
+        (None, None) => LawSource::Fit,
+        (None, Some(_)) => {
+            return Err(Error::Argument {
+                name: "--a-w".into(),
+                value: a.a_w.map(|v| v.to_string()).unwrap_or_default(),
+                reason: "give --k-w with --a-w".into(),
+            })
+        }
+    };
+    let reports = samples::simulated_experiment(&job)?;
+    println!(
+        "{:<12} {:>11} {:>5} {:>5} {:>9} {:>10} {:>10} {:>10} {:>7} {:>8}",
+        "test",
+        "k_w",
+        "a_w",
+        "runs",
+        "elements",
+        "sim mg",
+        "photo mg",
+        "area mm2",
+        "wear s",
+        "render s"
+    );
+    for r in &reports {
+        let Some(s) = &r.truth.simulation else {
+            continue;
+        };
+        println!(
+            "{:<12} {:>11.4e} {:>5} {:>5} {:>9} {:>10.3} {:>10.3} {:>10.4} {:>7.2} {:>8.2}",
+            r.test,
+            s.k_w,
+            s.a_w,
+            s.runs,
+            r.elements,
+            s.mass_loss_mg.last().copied().unwrap_or(0.0),
+            r.truth.mass_loss_mg,
+            r.truth.area_between_mm2,
+            r.wear_s,
+            r.render_s
+        );
+    }
+    println!("wrote {}", a.out.display());
     Ok(())
 }
 

@@ -383,18 +383,10 @@ pub struct CommandParams {
     pub wear: PhotoWearParams,
 }
 
-/// `treadwear photos TESTDIR --out DIR`: writes `photos.json`,
-/// `before_contour.csv`, `after_contour.csv` (both in the before photo's mm
-/// frame), `wear_profile.csv`, `matches.png` (Fig. 10), `overlay.png` and
-/// `after_warped.png` (the after photo in the before frame).
-pub fn photos_command(
-    dir: &Path,
-    out: &Path,
-    params: &CommandParams,
-) -> Result<(PhotosJson, PairResult)> {
-    let t = read_test_folder(dir)?;
-    let before = read_photo(&t.before)?;
-    let after = read_photo(&t.after)?;
+/// The pair parameters [`photos_command`] uses on a test folder: `params`
+/// with the folder's photo hints (top rows, seed), block length, width and
+/// density.
+pub fn pair_params(t: &TestInputs, params: &CommandParams) -> PairParams {
     let mut cb = params.contour.clone();
     let mut ca = params.contour.clone();
     if let Some(ty) = t.top_y_px {
@@ -410,14 +402,28 @@ pub fn photos_command(
         density_g_per_mm3: t.density_g_per_mm3,
         ..params.wear.clone()
     };
-    let pp = PairParams {
+    PairParams {
         align: params.align.clone(),
         contour_before: cb,
         contour_after: ca,
         wear,
         length_mm: t.length_mm,
-    };
-    let r = measure_pair(&before, &after, &pp)?;
+    }
+}
+
+/// `treadwear photos TESTDIR --out DIR`: writes `photos.json`,
+/// `before_contour.csv`, `after_contour.csv` (both in the before photo's mm
+/// frame), `wear_profile.csv`, `matches.png` (Fig. 10), `overlay.png` and
+/// `after_warped.png` (the after photo in the before frame).
+pub fn photos_command(
+    dir: &Path,
+    out: &Path,
+    params: &CommandParams,
+) -> Result<(PhotosJson, PairResult)> {
+    let t = read_test_folder(dir)?;
+    let before = read_photo(&t.before)?;
+    let after = read_photo(&t.after)?;
+    let r = measure_pair(&before, &after, &pair_params(&t, params))?;
     let mut notes = t.notes.clone();
     let w = &r.wear;
     if w.area_mm2 <= 0.0 || w.added_area_mm2 > 0.05 * w.area_mm2.abs() {

@@ -1,11 +1,23 @@
 //! `treadwear samples`: render synthetic cases and write them as test
-//! folders (per `docs/formats.md`) with their `truth.json`.
+//! folders (per `docs/formats.md`) with their `truth.json`; `treadwear
+//! samples experiment`: the synthetic experiment with a known answer
+//! ([`simulated_experiment`]).
 
+use crate::config::{Campaign, WearBasis, WearLawTable};
 use crate::error::{Error, Result};
+use crate::geometry::orient::LeadingOption;
+use crate::geometry::Contour;
 use crate::io::OutDir;
+use crate::mesh::{outline, MeshParams};
+use crate::pipeline::mesh::contour_mesh;
+use crate::pipeline::photos::{measure_pair, pair_params, read_test_folder, CommandParams};
+use crate::pipeline::run::RunJob;
+use crate::pipeline::wear::{wear, LawSource, WearRequest};
 use crate::synth::campaign::{self, CampaignSpec};
+use crate::synth::experiment::{before_outline, experiment_pair, experiment_spec, SimulatedWear};
 use crate::synth::{cases, find_case, render_pair, CaseSet, CaseSpec, SynthPair, Truth};
-use std::path::Path;
+use crate::wear::{Algorithm, NodalLaw};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// What was written for one case.
@@ -255,6 +267,252 @@ pub fn write_campaign(out: &Path, c: &CampaignSpec) -> Result<Vec<CaseReport>> {
     let (files, reports) = campaign_files(c)?;
     let dir = OutDir::new(out)?;
     files.write(&dir, true)?;
+    dir.commit()?;
+    Ok(reports)
+}
+
+/// What `treadwear samples experiment` does: a synthetic experiment with a
+/// known answer ([`crate::synth::experiment`]) from the tests of a rendered
+/// campaign.
+#[derive(Debug, Clone)]
+pub struct ExperimentJob {
+    /// Source campaign (rendered by `treadwear samples`: each test has a
+    /// `truth.json` with its photo case).
+    pub campaign: PathBuf,
+    /// Test folder names (empty: every test of the campaign).
+    pub tests: Vec<String>,
+    /// The declared truth law.
+    pub law: LawSource,
+    /// Runs (default: each test's `runs`).
+    pub runs: Option<usize>,
+    /// Mesh density, spreading length and algorithm of the simulation
+    /// (defaults: those of `treadwear run`, so that `run` rebuilds the
+    /// same simulation on the photo contour).
+    pub nx: usize,
+    pub ny: usize,
+    pub spread_mm: f64,
+    pub algorithm: Algorithm,
+    /// Which before contour the simulation is meshed on.
+    pub mesh_on: ExperimentMesh,
+    /// Output campaign folder (written atomically).
+    pub out: PathBuf,
+}
+
+/// The before contour the simulation of a synthetic experiment is meshed on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExperimentMesh {
+    /// The contour the photo chain measures on the experiment's before photo
+    /// (what `treadwear run` meshes): `run` then rebuilds the very same mesh
+    /// and simulation, and what is left of the comparison is the photo
+    /// chain's error. The default.
+    Photo,
+    /// The exact truth outline. The mesh's bottom corners can then sit
+    /// elsewhere on the rounded leading edge than on the photo contour, a few
+    /// µm away (docs/samples.md), and `run` simulates on another mesh.
+    Truth,
+}
+
+impl ExperimentJob {
+    /// The defaults on `campaign`: every test, the law fitted to the
+    /// campaign's wear.csv (as `treadwear run` without `--wear`), and the
+    /// mesh and wear settings of [`RunJob::new`].
+    pub fn new(campaign: &Path, out: &Path) -> ExperimentJob {
+        let r = RunJob::new(campaign, out);
+        ExperimentJob {
+            campaign: campaign.to_path_buf(),
+            tests: Vec::new(),
+            law: LawSource::Fit,
+            runs: None,
+            nx: r.nx,
+            ny: r.ny,
+            spread_mm: r.spread_mm,
+            algorithm: r.algorithm,
+            mesh_on: ExperimentMesh::Photo,
+            out: out.to_path_buf(),
+        }
+    }
+}
+
+/// What was written for one test of a synthetic experiment.
+#[derive(Debug, Clone)]
+pub struct ExperimentReport {
+    /// Test folder name.
+    pub test: String,
+    /// Mesh elements of the simulation.
+    pub elements: usize,
+    /// Wall time of the wear test and of the rendering, s.
+    pub wear_s: f64,
+    pub render_s: f64,
+    /// The truth (with `simulation`).
+    pub truth: Truth,
+}
+
+/// Write a synthetic experiment (Section 3.3.3 with a known answer) as a
+/// campaign folder `job.out`: the source campaign's top-level files
+/// (campaign.toml, material.toml, friction.csv, wear.csv, ...) copied, and
+/// per test `tests/<name>/` with test.toml, before.png (the source case's
+/// before photo), after.png (the wear simulation with the declared law, on
+/// the 32 x 8 mesh of the before contour as `treadwear run` meshes it, see
+/// [`ExperimentMesh`], its boundary displacement drawn onto the exact
+/// before outline), mass.csv (the simulated cumulative masses at the
+/// source's weighing runs, 0.1 mg), truth_law.toml (`[wear]`, for
+/// `treadwear run --wear`) and truth.json (with `simulation`: law, mesh
+/// boundary before/after, masses). The wear test's own outputs are kept
+/// under `simulation/<name>/`.
+pub fn simulated_experiment(job: &ExperimentJob) -> Result<Vec<ExperimentReport>> {
+    let campaign = Campaign::read(&job.campaign)?;
+    let tests = if job.tests.is_empty() {
+        campaign.tests.clone()
+    } else {
+        job.tests.clone()
+    };
+    let dir = OutDir::new(&job.out)?;
+    let mut files = Files::default();
+    let rd = std::fs::read_dir(&job.campaign).map_err(|e| Error::io(&job.campaign, e))?;
+    let mut top: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect();
+    top.sort();
+    let mut reports = Vec::new();
+    for p in &top {
+        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+        dir.write(&name.unwrap_or_default(), bytes)?;
+    }
+    for test in &tests {
+        let test_dir = job.campaign.join("tests").join(test);
+        let truth_path = test_dir.join("truth.json");
+        let text = crate::io::read_text(&truth_path)?;
+        let source: Truth = serde_json::from_str(&text).map_err(|e| {
+            Error::config(
+                &truth_path,
+                format!("not a truth.json of `treadwear samples` ({e}); a synthetic experiment starts from a rendered test"),
+            )
+        })?;
+        let case = crate::config::TestCase::read(&test_dir)?;
+        let spec = experiment_spec(&source.spec);
+        let ctx = |what: &str| format!("synthetic experiment {test}: {what}");
+        let before = match job.mesh_on {
+            ExperimentMesh::Truth => Contour::new(before_outline(&spec)?),
+            ExperimentMesh::Photo => {
+                // The before photo of the experiment is that of the
+                // analytic pair; the after photo only serves the alignment
+                // that the pair chain needs to put the before contour in mm.
+                let analytic = render_pair(&spec)?;
+                let inputs = read_test_folder(&test_dir)?;
+                let pp = pair_params(&inputs, &CommandParams::default());
+                measure_pair(&analytic.before, &analytic.after, &pp)
+                    .map_err(|e| Error::context(ctx("before contour"), e))?
+                    .before_mm
+            }
+        };
+        let mut params = MeshParams::default();
+        params.seed.nx = job.nx;
+        params.seed.ny = job.ny;
+        let (quad, _) = contour_mesh(&before, &params, LeadingOption::Auto)
+            .map_err(|e| Error::context(ctx("mesh"), e))?;
+        let wear_dir = dir.path(&format!("simulation/{test}"))?;
+        let t0 = Instant::now();
+        let report = wear(&WearRequest {
+            mesh: quad.clone(),
+            mesh_source: format!("mesh of the truth before outline of {}", test_dir.display()),
+            campaign: job.campaign.clone(),
+            test: test.clone(),
+            algorithm: job.algorithm,
+            runs: job.runs,
+            law: job.law.clone(),
+            nodal_law: NodalLaw::Density,
+            solver: Default::default(),
+            spread_mm: job.spread_mm,
+            out: wear_dir.clone(),
+        })
+        .map_err(|e| Error::context(ctx("wear"), e))?;
+        let wear_s = t0.elapsed().as_secs_f64();
+        let mesh_before = outline(&quad)
+            .ok_or_else(|| Error::stage("experiment", "the mesh has no single closed boundary"))?;
+        let mesh_after = crate::io::read_contour_csv(&wear_dir.join("worn_contour.csv"))?;
+        let masses: Vec<f64> = report
+            .runs
+            .iter()
+            .map(|r| r.record.cumulative_mass_loss_mg)
+            .collect();
+        let sim = SimulatedWear {
+            k_w: report.wear_law.k_w,
+            a_w: report.wear_law.a_w,
+            basis: report.wear_law.basis.into(),
+            law_source: report.wear_law.source.clone(),
+            algorithm: match job.algorithm {
+                Algorithm::PostProcessing => "post-processing".into(),
+                Algorithm::Adaptive { .. } => "adaptive".into(),
+            },
+            runs: masses.len(),
+            nx: job.nx,
+            ny: job.ny,
+            spread_mm: job.spread_mm,
+            pressure_mpa: report.pressure_mpa,
+            velocity_mm_s: report.velocity_mm_s,
+            mu_sp: report.mu_sp,
+            mesh_before_mm: mesh_before.points,
+            mesh_after_mm: mesh_after.points,
+            mass_loss_mg: masses.clone(),
+        };
+        let t1 = Instant::now();
+        let pair = experiment_pair(&spec, sim).map_err(|e| Error::context(ctx("render"), e))?;
+        let render_s = t1.elapsed().as_secs_f64();
+        let rel = format!("tests/{test}");
+        let runs = masses.len() as u32;
+        let cond = TestConditions {
+            pressure_mpa: case.pressure_mpa,
+            velocity_mm_s: case.velocity_mm_s,
+            runs,
+        };
+        test_folder_files(&mut files, &rel, &pair, &cond)?;
+        let mut weigh: Vec<u32> = case
+            .mass
+            .as_ref()
+            .map(|m| {
+                m.rows
+                    .iter()
+                    .map(|r| r.run)
+                    .filter(|&k| k <= runs)
+                    .collect()
+            })
+            .unwrap_or_default();
+        if weigh.last() != Some(&runs) {
+            weigh.push(runs);
+        }
+        let track = campaign.rig.abrasive_track_mm;
+        let rows: Vec<(u32, f64, f64)> = weigh
+            .iter()
+            .filter(|&&k| k >= 1)
+            .map(|&k| (k, k as f64 * track, masses[k as usize - 1]))
+            .collect();
+        files
+            .texts
+            .push((format!("{rel}/mass.csv"), campaign::mass_csv(&rows)));
+        let law = WearLawTable {
+            k_w: pair.truth.simulation.as_ref().map_or(0.0, |s| s.k_w),
+            a_w: pair.truth.simulation.as_ref().map_or(0.0, |s| s.a_w),
+            basis: WearBasis::Block,
+        };
+        files.texts.push((
+            format!("{rel}/truth_law.toml"),
+            format!(
+                "# The declared truth law of this synthetic experiment (treadwear samples\n\
+                 # experiment): the after photo shows the worn outline it simulated.\n{}",
+                law.to_toml()
+            ),
+        ));
+        reports.push(ExperimentReport {
+            test: test.clone(),
+            elements: quad.elements.len(),
+            wear_s,
+            render_s,
+            truth: pair.truth,
+        });
+    }
+    files.write(&dir, false)?;
     dir.commit()?;
     Ok(reports)
 }
