@@ -44,9 +44,10 @@ pub struct Args {
 #[derive(Debug, clap::Subcommand)]
 pub enum Sub {
     /// A synthetic experiment with a known answer: the after photo of each
-    /// test drawn from the project's own wear simulation (mesh 32 x 8 of the
-    /// truth before outline, the wear test with the declared law), written
-    /// as a campaign folder that `treadwear run` reads.
+    /// test drawn from the project's own wear simulation (the wear test with
+    /// the declared law on the 32 x 8 mesh of the before contour, as
+    /// `treadwear run` meshes it), written as a campaign folder that
+    /// `treadwear run` reads.
     Experiment(ExperimentArgs),
 }
 

@@ -5,10 +5,12 @@
 //! the model-free case, where the difference between experiment and
 //! simulation is unknown. Here the after photo shows instead what the
 //! project's own wear simulation made of the before block with a declared
-//! truth law: the pre-conditioned outline of the case is meshed as
-//! `treadwear run` meshes the photo contour, the multi-run wear test runs on
-//! it (the caller does that, [`crate::pipeline::samples::simulated_experiment`]),
-//! and the simulated wear is drawn into the after photo. Then
+//! truth law: the before contour is meshed as `treadwear run` meshes it (by
+//! default the very contour the photo chain measures on the before photo,
+//! so that `run` rebuilds the same mesh and simulation), the multi-run wear
+//! test runs on it (the caller does both,
+//! [`crate::pipeline::samples::simulated_experiment`]), and the simulated
+//! wear is drawn into the after photo. Then
 //!
 //! - run with the truth law, `treadwear run` must find no difference between
 //!   the simulated and the photo-measured worn contour beyond the accuracy
@@ -36,10 +38,10 @@ use serde::{Deserialize, Serialize};
 
 /// Largest distance of a truth outline vertex from the before mesh outline
 /// accepted by [`transfer_displacement`], mm. The mesh is built on that
-/// outline, so the gap is the chord sag of the mesh: sub-µm along the
-/// bottom, but up to ~0.15 mm on the leading fillet (radius ~1.5 mm, 8
-/// elements through the height, ~1.4 mm chords: sag = c^2 / 8r). More
-/// means the two are not in the same frame.
+/// outline, so the gap is the chord sag of the mesh: a few µm along the
+/// bottom, but 0.11 mm on the leading fillet of `samples/lab-a`'s
+/// `p1.2-v100` (radius ~1.5 mm, 8 elements through the height: sag =
+/// c^2 / 8r). More means the two are not in the same frame.
 pub const MAX_TRANSFER_GAP_MM: f64 = 0.25;
 
 /// The wear simulation behind a synthetic experiment (`truth.json` key
@@ -161,7 +163,8 @@ pub fn before_outline(spec: &CaseSpec) -> Result<Vec<[f64; 2]>> {
 }
 
 /// Render the synthetic experiment of `spec` after the simulation `sim`
-/// (run on the mesh of [`before_outline`]): the before photo of the case,
+/// (run on a mesh of the case's before outline, in the block frame or the
+/// photo chain's mm frame, which agree to a few µm): the before photo of the case,
 /// the after photo with the simulated displacement applied to the exact
 /// before outline ([`transfer_displacement`]). The truth's weighed mass loss
 /// is the simulated one (the simulation is the experiment), `simulation`
