@@ -81,6 +81,29 @@ impl ParamsArg {
 
 /// Run the CLI; returns the process exit code.
 pub fn main() -> i32 {
+    // A closed stdout (`treadwear demo | head -1`) ends the program quietly
+    // with the shell's code for a broken pipe (128 + SIGPIPE), as other
+    // command-line tools do, instead of a panic and a backtrace.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.contains("Broken pipe") {
+            crate::io::remove_all_staging();
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
+    // Ctrl-C (or SIGTERM): remove the staging folders in progress, exit 130.
+    let _ = ctrlc::set_handler(|| {
+        crate::io::remove_all_staging();
+        eprintln!("interrupted: the outputs in progress were removed (finished ones are kept)");
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Demo(a) => demo::run(a),

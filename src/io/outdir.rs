@@ -8,6 +8,44 @@
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Staging folders of this process not yet committed or dropped, removed
+/// by [`remove_all_staging`] when the process is interrupted.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Remove every live staging folder of this process (the Ctrl-C handler
+/// of the CLI calls it before exiting).
+pub fn remove_all_staging() {
+    if let Ok(mut live) = LIVE.lock() {
+        for p in live.drain(..) {
+            let _ = std::fs::remove_dir_all(p);
+        }
+    }
+}
+
+/// Remove staging folders `.<name>.partial-<pid>` next to a target whose
+/// process no longer runs (left by a kill): on Linux a process `pid` runs
+/// while `/proc/<pid>` exists; elsewhere nothing is removed.
+fn remove_stale(parent: &Path, name: &str) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let prefix = format!(".{name}.partial-");
+    let Ok(rd) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let file = e.file_name();
+        let Some(f) = file.to_str() else { continue };
+        let Some(pid) = f.strip_prefix(&prefix) else {
+            continue;
+        };
+        if pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists() {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
 
 /// A staged output folder.
 #[derive(Debug)]
@@ -30,11 +68,15 @@ impl OutDir {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "out".into());
+        remove_stale(&parent, &name);
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if staging.exists() {
             std::fs::remove_dir_all(&staging).map_err(|e| Error::io(&staging, e))?;
         }
         std::fs::create_dir_all(&staging).map_err(|e| Error::io(&staging, e))?;
+        if let Ok(mut live) = LIVE.lock() {
+            live.push(staging.clone());
+        }
         Ok(OutDir {
             target,
             staging,
@@ -99,6 +141,9 @@ fn move_tree(from: &Path, to: &Path) -> Result<()> {
 
 impl Drop for OutDir {
     fn drop(&mut self) {
+        if let Ok(mut live) = LIVE.lock() {
+            live.retain(|p| p != &self.staging);
+        }
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging);
         }
