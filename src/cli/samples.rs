@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::pipeline::samples;
 use crate::pipeline::wear::LawSource;
 use crate::synth::campaign::{LAB_A_PX_PER_MM, LAB_A_SEED};
+use crate::synth::effects::{EffectKind, Strength};
 use crate::synth::CaseSet;
 use std::path::PathBuf;
 
@@ -49,6 +50,28 @@ pub enum Sub {
     /// `treadwear run` meshes it), written as a campaign folder that
     /// `treadwear run` reads.
     Experiment(ExperimentArgs),
+    /// Campaign-level data (friction.csv, wear.csv, campaign.toml,
+    /// material.toml; no tests) with one hidden effect on the wear rate,
+    /// written only to OUT/truth.json (docs/samples.md).
+    Effect(EffectArgs),
+}
+
+/// Arguments of `treadwear samples effect`.
+#[derive(Debug, clap::Args)]
+pub struct EffectArgs {
+    /// Kind of the hidden effect.
+    #[arg(long, value_enum)]
+    pub kind: EffectKind,
+    /// Strength: the part of the effect the baseline law cannot absorb is 1x
+    /// (weak) or 4x (strong) the noise floor of the log wear rate.
+    #[arg(long, value_enum, default_value = "strong")]
+    pub strength: Strength,
+    /// Seed (baseline law, noise, distractor columns and the effect's details).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output campaign folder (written atomically).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// Arguments of `treadwear samples experiment`.
@@ -82,8 +105,10 @@ pub struct ExperimentArgs {
 
 /// Run `treadwear samples`.
 pub fn run(args: &Args) -> Result<()> {
-    if let Some(Sub::Experiment(e)) = &args.command {
-        return run_experiment(e);
+    match &args.command {
+        Some(Sub::Experiment(e)) => return run_experiment(e),
+        Some(Sub::Effect(e)) => return run_effect(e),
+        None => {}
     }
     let out = args.out.as_ref().ok_or_else(|| Error::Argument {
         name: "--out".into(),
@@ -155,6 +180,41 @@ fn run_experiment(a: &ExperimentArgs) -> Result<()> {
             r.render_s
         );
     }
+    println!("wrote {}", a.out.display());
+    Ok(())
+}
+
+/// Run `treadwear samples effect`: what was written, without the effect
+/// (that is in truth.json only).
+fn run_effect(a: &EffectArgs) -> Result<()> {
+    let truth = samples::write_effect_campaign(a.kind, a.strength, a.seed, &a.out)?;
+    let cols = |c: &[String]| {
+        if c.is_empty() {
+            "-".to_string()
+        } else {
+            c.join(", ")
+        }
+    };
+    println!(
+        "campaign {}: {} conditions x {} repetitions, sliding distance {}",
+        truth.campaign,
+        truth.conditions.len(),
+        truth.repetitions,
+        if truth.distance_varies {
+            "per condition"
+        } else {
+            "4000 mm"
+        }
+    );
+    println!(
+        "extra columns: wear.csv: {}; friction.csv: {}",
+        cols(&truth.wear_extra_columns),
+        cols(&truth.friction_extra_columns)
+    );
+    println!(
+        "the hidden effect is in {}",
+        a.out.join("truth.json").display()
+    );
     println!("wrote {}", a.out.display());
     Ok(())
 }

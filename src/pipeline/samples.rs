@@ -1,7 +1,8 @@
 //! `treadwear samples`: render synthetic cases and write them as test
 //! folders (per `docs/formats.md`) with their `truth.json`; `treadwear
 //! samples experiment`: the synthetic experiment with a known answer
-//! ([`simulated_experiment`]).
+//! ([`simulated_experiment`]); `treadwear samples effect`: campaign-level
+//! data with one hidden effect ([`write_effect_campaign`]).
 
 use crate::config::{Campaign, WearBasis, WearLawTable};
 use crate::error::{Error, Result};
@@ -14,6 +15,7 @@ use crate::pipeline::photos::{measure_pair, pair_params, read_test_folder, Comma
 use crate::pipeline::run::RunJob;
 use crate::pipeline::wear::{wear, LawSource, WearRequest};
 use crate::synth::campaign::{self, CampaignSpec};
+use crate::synth::effects::{effect_campaign, EffectKind, EffectTruth, Strength};
 use crate::synth::experiment::{before_outline, experiment_pair, experiment_spec, SimulatedWear};
 use crate::synth::{cases, find_case, render_pair, CaseSet, CaseSpec, SynthPair, Truth};
 use crate::wear::{Algorithm, NodalLaw};
@@ -269,6 +271,26 @@ pub fn write_campaign(out: &Path, c: &CampaignSpec) -> Result<Vec<CaseReport>> {
     files.write(&dir, true)?;
     dir.commit()?;
     Ok(reports)
+}
+
+/// Write the campaign of [`crate::synth::effects::effect_campaign`] into
+/// `dir`: campaign.toml, material.toml, friction.csv, wear.csv and, apart
+/// from the data, truth.json with the hidden effect (kind, covariate, form,
+/// parameters, seed). The folder appears only when everything is written.
+pub fn write_effect_campaign(
+    kind: EffectKind,
+    strength: Strength,
+    seed: u64,
+    dir: &Path,
+) -> Result<EffectTruth> {
+    let (files, truth) = effect_campaign(kind, strength, seed);
+    let out = OutDir::new(dir)?;
+    for (rel, text) in &files {
+        out.write(rel, text)?;
+    }
+    out.write("truth.json", truth.to_json())?;
+    out.commit()?;
+    Ok(truth)
 }
 
 /// What `treadwear samples experiment` does: a synthetic experiment with a

@@ -23,10 +23,13 @@
 //!   photo drawn from the project's own wear simulation with a declared law.
 //! - [`campaign`]: friction and wear characteristics, material file and
 //!   validation tests of a sample campaign (`docs/formats.md`).
+//! - [`effects`]: campaign-level data with one hidden effect, its truth
+//!   only in `truth.json` (issue 13, item 6).
 //!
 //! The random draws come from the crate's generator, [`crate::rng::Rng`].
 
 pub mod campaign;
+pub mod effects;
 pub mod experiment;
 pub mod holdout;
 pub mod imaging;
