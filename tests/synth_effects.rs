@@ -288,3 +288,63 @@ fn the_noiseless_excess_matches_the_strength() {
     assert_eq!(t.excess, 0.0);
     assert!(t.conditions.iter().all(|c| c.factor == 1.0));
 }
+
+#[test]
+fn the_std_columns_show_the_lab_scatter() {
+    // friction: 9 % per repetition; wear: 12 % beyond the friction's, so the
+    // mass loss of a repetition scatters by sqrt(0.12^2 + (a_w 0.09)^2) ~ 15 %
+    let (mut fr, mut wr, mut k) = (0.0, 0.0, 0.0);
+    for seed in 1..=10 {
+        let (dir, truth) = write(EffectKind::None, Strength::Weak, seed);
+        let f = FrictionTable::read(&dir.join("friction.csv")).unwrap();
+        let w = WearTable::read(&dir.join("wear.csv")).unwrap();
+        for (a, b) in f.rows.iter().zip(&w.rows) {
+            fr += a.mu_std.unwrap() / a.mu;
+            wr += b.mass_loss_std_mg.unwrap()
+                / b.mass_loss_mg
+                / (0.12f64.powi(2) + (truth.a_w * 0.09).powi(2)).sqrt();
+            k += 1.0;
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    let (fr, wr) = (fr / k, wr / k);
+    eprintln!("mean mu_std / mu = {fr:.4}; mean mass std / expected = {wr:.3}");
+    // the sample std of 5 values is biased low by c4(5) = 0.94
+    assert!((0.075..0.095).contains(&fr), "{fr}");
+    assert!((0.85..1.05).contains(&wr), "{wr}");
+}
+
+#[test]
+fn cli_writes_the_campaign_and_keeps_the_effect_out_of_its_output() {
+    let dir = tmp(EffectKind::Condition, Strength::Weak, 2).with_extension("cli");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_treadwear"))
+        .args(["samples", "effect", "--kind", "condition", "--strength", "weak"])
+        .args(["--seed", "2", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("20 conditions x 5 repetitions"), "{stdout}");
+    assert!(!stdout.contains("condition "), "{stdout}");
+    let (files, truth) = effect_campaign(EffectKind::Condition, Strength::Weak, 2);
+    for (rel, text) in &files {
+        assert_eq!(&std::fs::read_to_string(dir.join(rel)).unwrap(), text);
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.join("truth.json")).unwrap(),
+        truth.to_json()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    // an unknown kind names the known ones
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_treadwear"))
+        .args(["samples", "effect", "--kind", "magic", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("recorded-covariate") && err.contains("unrecorded"), "{err}");
+    assert!(!dir.exists());
+}
