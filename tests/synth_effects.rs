@@ -319,12 +319,23 @@ fn cli_writes_the_campaign_and_keeps_the_effect_out_of_its_output() {
     let dir = tmp(EffectKind::Condition, Strength::Weak, 2).with_extension("cli");
     let _ = std::fs::remove_dir_all(&dir);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_treadwear"))
-        .args(["samples", "effect", "--kind", "condition", "--strength", "weak"])
+        .args([
+            "samples",
+            "effect",
+            "--kind",
+            "condition",
+            "--strength",
+            "weak",
+        ])
         .args(["--seed", "2", "--out"])
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("20 conditions x 5 repetitions"), "{stdout}");
     assert!(!stdout.contains("condition "), "{stdout}");
@@ -345,6 +356,9 @@ fn cli_writes_the_campaign_and_keeps_the_effect_out_of_its_output() {
         .unwrap();
     assert!(!bad.status.success());
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("recorded-covariate") && err.contains("unrecorded"), "{err}");
+    assert!(
+        err.contains("recorded-covariate") && err.contains("unrecorded"),
+        "{err}"
+    );
     assert!(!dir.exists());
 }
