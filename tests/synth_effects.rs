@@ -217,6 +217,23 @@ fn none_campaigns_fit_the_baseline_at_the_noise_floor() {
     // sqrt(18/20) = 0.95 x the floor; its sampling spread is ~17 %
     let r = residual_ratios(EffectKind::None, Strength::Strong, 20);
     eprintln!("none: baseline RMS / floor per seed {r:.2?}");
+    // the linear law (a_w = 1 fixed) leaves a trend where a_w != 1
+    for seed in 1..=6 {
+        let (dir, truth) = write(EffectKind::None, Strength::Strong, seed);
+        let pts = read_wear_data(&dir).unwrap().points();
+        let d: Vec<f64> = pts
+            .iter()
+            .map(|p| (p.wear_rate_mm3_s / p.frictional_power_n_mm_s).ln())
+            .collect();
+        let m = mean(&d);
+        let lin = (d.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / d.len() as f64).sqrt();
+        eprintln!(
+            "none seed {seed}: a_w {:.3}, linear-law RMS / floor {:.2}",
+            truth.a_w,
+            lin / NOISE_FLOOR
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
     for (i, x) in r.iter().enumerate() {
         assert!((0.55..=1.5).contains(x), "seed {}: {x:.2}", i + 1);
     }
