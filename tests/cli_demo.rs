@@ -93,3 +93,32 @@ fn demo_missing_test_is_a_clear_error() {
     assert!(err.contains("no-such-test"), "{err}");
     assert!(!out.exists());
 }
+
+/// The bundled sample is found when the demo runs from another folder.
+#[test]
+fn demo_runs_from_any_folder() {
+    let cwd = std::env::temp_dir().join(format!("tw-demo-cwd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&cwd);
+    std::fs::create_dir_all(&cwd).unwrap();
+    let st = Command::new(bin())
+        .args([
+            "demo",
+            "--test",
+            "p1.2-v100",
+            "--runs",
+            "1",
+            "--quiet",
+            "--out",
+            "o",
+        ])
+        .current_dir(&cwd)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    assert!(cwd.join("o/p1.2-v100/report.html").is_file());
+    std::fs::remove_dir_all(&cwd).unwrap();
+}

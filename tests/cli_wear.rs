@@ -133,6 +133,20 @@ fn bad_inputs_exit_2_and_write_nothing() {
             ],
             "k_w",
         ),
+        (
+            // A negative number as its own argument reaches the check
+            // (an exponent form needs `--k-w=-1e-5`: clap reads `-1e-5`
+            // as short flags).
+            vec![
+                "--campaign",
+                "samples/lab-a",
+                "--test",
+                "p1.2-v100",
+                "--k-w",
+                "-0.00001",
+            ],
+            "k_w",
+        ),
     ];
     // A campaign copy with a test outside the friction grid (p = 3 MPa).
     let camp = d.join("campaign");

@@ -104,7 +104,16 @@ pub fn main() -> i32 {
         eprintln!("interrupted: the outputs in progress were removed (finished ones are kept)");
         std::process::exit(130);
     });
-    let cli = Cli::parse();
+    // Negative numbers are values, not flags: `--k-w -1` reaches the
+    // program, which rejects it with the real reason (k_w must be > 0).
+    let cli = {
+        use clap::{CommandFactory, FromArgMatches};
+        fn negatives(c: clap::Command) -> clap::Command {
+            c.allow_negative_numbers(true).mut_subcommands(negatives)
+        }
+        let matches = negatives(Cli::command()).get_matches();
+        Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    };
     let result = match &cli.command {
         Command::Demo(a) => demo::run(a),
         Command::Run(a) => run::run(a),

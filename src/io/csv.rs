@@ -24,8 +24,11 @@ pub fn read_csv(path: &Path) -> Result<CsvTable> {
 }
 
 impl CsvTable {
-    /// Parse CSV text; `file` is used in error messages only.
+    /// Parse CSV text; `file` is used in error messages only. A UTF-8 byte
+    /// order mark (as spreadsheet programs write) is skipped, and CRLF
+    /// line ends are accepted.
     pub fn parse(text: &str, file: &Path) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut header: Option<Vec<String>> = None;
         let mut rows = Vec::new();
         for (i, raw) in text.lines().enumerate() {
@@ -111,6 +114,14 @@ impl CsvTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn byte_order_mark_and_crlf_are_accepted() {
+        let t = CsvTable::parse("\u{feff}x_mm,y_mm\r\n1,2\r\n3,4\r\n", Path::new("c.csv")).unwrap();
+        assert_eq!(t.column("x_mm").unwrap(), 0);
+        assert_eq!(t.rows.len(), 2);
+        assert_eq!(t.rows[1].1, vec!["3".to_string(), "4".to_string()]);
+    }
 
     #[test]
     fn parses_comments_and_names_bad_line() {
