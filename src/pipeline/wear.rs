@@ -248,7 +248,9 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
     let t0 = std::time::Instant::now();
     let mut last = t0;
     let mut walls = Vec::new();
-    let mut nodal = String::from("run,x_mm,frictional_power_n_mm_s_per_mm,wear_depth_mm\n");
+    let mut nodal = String::from(
+        "run,x_mm,frictional_power_n_mm_s_per_mm,wear_depth_mm,contact_pressure_mpa\n",
+    );
     let mut mass = String::from(
         "# Simulated cumulative mass loss (treadwear wear).\n# run: run index (1-based)\n# sliding_distance_mm: cumulative abrasive distance, mm\n# mass_loss_mg: cumulative mass loss, mg\nrun,sliding_distance_mm,mass_loss_mg\n",
     );
@@ -267,14 +269,16 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         let mut nodes: Vec<_> = r
             .nodes
             .iter()
-            .filter(|n| n.frictional_power > 0.0 || n.wear_depth_mm > 0.0)
+            .filter(|n| {
+                n.frictional_power > 0.0 || n.wear_depth_mm > 0.0 || n.contact_pressure_mpa > 0.0
+            })
             .collect();
         nodes.sort_by(|a, b| a.x_mm.total_cmp(&b.x_mm));
         for n in nodes {
             let _ = writeln!(
                 nodal,
-                "{},{},{},{}",
-                r.run, n.x_mm, n.frictional_power, n.wear_depth_mm
+                "{},{},{},{},{}",
+                r.run, n.x_mm, n.frictional_power, n.wear_depth_mm, n.contact_pressure_mpa
             );
         }
         let _ = writeln!(

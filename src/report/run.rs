@@ -121,8 +121,8 @@ fn opt(v: Option<f64>, unit: &str) -> String {
     v.map_or("n/a".into(), |x| format!("{x:+.2} {unit}"))
 }
 
-/// Nodal power rows `(run, x, power, depth)` of `nodal_power.csv`.
-fn nodal_rows(csv: &str) -> Vec<(usize, f64, f64, f64)> {
+/// Nodal rows `(run, x, power, depth, pressure)` of `nodal_power.csv`.
+fn nodal_rows(csv: &str) -> Vec<(usize, f64, f64, f64, f64)> {
     csv.lines()
         .skip(1)
         .filter_map(|l| {
@@ -132,6 +132,7 @@ fn nodal_rows(csv: &str) -> Vec<(usize, f64, f64, f64)> {
                 c.get(1)?.parse().ok()?,
                 c.get(2)?.parse().ok()?,
                 c.get(3)?.parse().ok()?,
+                c.get(4).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN),
             ))
         })
         .collect()
@@ -353,6 +354,30 @@ pub fn test_report_html(
             fs,
         ),
         "Frictional power of the contact nodes (Eq. 49) in the first and the last run.",
+    ));
+    let mut ps = Vec::new();
+    for (k, run) in [1, last_run].into_iter().enumerate() {
+        if run == 0 || (k == 1 && last_run == 1) {
+            continue;
+        }
+        ps.push(series(
+            &format!("run {run}"),
+            rows.iter()
+                .filter(|r| r.0 == run && r.4.is_finite())
+                .map(|r| (r.1, r.4))
+                .collect(),
+            Style::Line,
+            k + 3,
+        ));
+    }
+    h.push_str(&figure(
+        plot(
+            "Contact pressure, end of the sand-paper step",
+            "x (mm)",
+            "pressure (MPa)",
+            ps,
+        ),
+        "Nodal contact pressure of the last increment of the sand-paper step, first and last run.",
     ));
 
     // Stages.

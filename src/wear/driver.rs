@@ -117,6 +117,8 @@ pub struct NodalWearRecord {
     pub frictional_power: f64,
     /// Wear depth of this run (mm): V_i / A0_i.
     pub wear_depth_mm: f64,
+    /// Contact pressure at the end of the sand-paper step (MPa; Fig. 18).
+    pub contact_pressure_mpa: f64,
 }
 
 /// Figures of one run.
@@ -473,6 +475,25 @@ impl Observer for AdaptiveWear<'_> {
     }
 }
 
+/// Forwards to `inner` and keeps, per contact candidate, the contact
+/// pressure of the last converged increment of step `step` (Fig. 18).
+struct WithPressure<'o, O: Observer> {
+    inner: &'o mut O,
+    step: usize,
+    pressure: Vec<f64>,
+}
+
+impl<O: Observer> Observer for WithPressure<'_, O> {
+    fn on_converged(&mut self, record: &IncrementRecord, state: &State) -> Action {
+        if record.step == self.step {
+            self.pressure.clear();
+            self.pressure
+                .extend(record.nodes.iter().map(|n| n.pressure_mpa.max(0.0)));
+        }
+        self.inner.on_converged(record, state)
+    }
+}
+
 /// One run on `mesh`; returns its record (cumulative mass not yet set) and
 /// the moved node coordinates.
 fn one_run(
@@ -497,19 +518,32 @@ fn one_run(
     let t_wear = test.steps[test.wear_step].duration_s;
     let area_before = mesh_area(mesh, &mesh.nodes);
     let mut extrapolated_from_s = None;
+    let pressure: Vec<f64>;
     let (outcome, energy, volume, moved, updates) = match test.algorithm {
         Algorithm::PostProcessing => {
             let (out, d) = match test.steady {
                 None => {
                     let mut energy = super::FrictionalEnergy::for_steps(&[test.wear_step]);
-                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut energy);
+                    let mut obs = WithPressure {
+                        inner: &mut energy,
+                        step: test.wear_step,
+                        pressure: Vec::new(),
+                    };
+                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut obs);
+                    pressure = obs.pressure;
                     let d: Vec<f64> = energy.per_node().into_iter().map(|(_, di)| di).collect();
                     (out, d)
                 }
                 Some(window) => {
                     let step = &test.steps[test.wear_step];
                     let mut watch = SteadyPower::new(window, test.wear_step, step);
-                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut watch);
+                    let mut obs = WithPressure {
+                        inner: &mut watch,
+                        step: test.wear_step,
+                        pressure: Vec::new(),
+                    };
+                    let out = solver.drive(&test.steps, solver.initial_state(), None, &mut obs);
+                    pressure = obs.pressure;
                     // The only stop is the watcher's, in the wear step (the
                     // last one): the state at the stop is the run's end.
                     extrapolated_from_s = watch.steady().map(|s| s.from_s);
@@ -570,7 +604,13 @@ fn one_run(
                 error: None,
                 spread_mm: test.spread_mm,
             };
-            let out = solver.drive(&test.steps, solver.initial_state(), None, &mut am);
+            let mut obs = WithPressure {
+                inner: &mut am,
+                step: test.wear_step,
+                pressure: Vec::new(),
+            };
+            let out = solver.drive(&test.steps, solver.initial_state(), None, &mut obs);
+            pressure = obs.pressure;
             if let Some(e) = am.error.take() {
                 return Err(remesh_err(e));
             }
@@ -600,6 +640,7 @@ fn one_run(
             y_mm: mesh.nodes[node][1],
             a0_mm: a0[k],
             frictional_power: energy[k] / t_wear,
+            contact_pressure_mpa: pressure.get(k).copied().unwrap_or(0.0),
             wear_depth_mm: if a0[k] > 0.0 { volume[k] / a0[k] } else { 0.0 },
         })
         .collect();
