@@ -167,3 +167,27 @@ fn broken_tests_fail_alone_with_a_message_naming_the_file() {
     }
     assert!(by("mass-down")["error"].as_str().unwrap().contains("line"));
 }
+
+#[test]
+fn an_output_target_that_is_a_file_is_refused_before_any_work() {
+    let d = scratch("outfile");
+    let f = d.join("file");
+    std::fs::write(&f, "x").unwrap();
+    for (out, expect) in [
+        (f.clone(), "is an existing file"),
+        (f.join("sub"), "is a file"),
+    ] {
+        let t = std::time::Instant::now();
+        let o = Command::new(exe())
+            .args(["run", "samples/lab-a", "--quiet", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(expect) && err.contains("--out"), "{err}");
+        // Refused up front: no photo was read, no run was simulated.
+        assert!(t.elapsed().as_secs_f64() < 30.0);
+    }
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), "x");
+}

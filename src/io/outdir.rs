@@ -47,6 +47,30 @@ fn remove_stale(parent: &Path, name: &str) {
     }
 }
 
+/// Check an output folder before any work: an existing file, or a file
+/// where one of its parent folders should be, is refused now, not after a
+/// long run.
+pub fn check_target(target: &Path) -> Result<()> {
+    if target.exists() && !target.is_dir() {
+        return Err(Error::Argument {
+            name: "--out".into(),
+            value: target.display().to_string(),
+            reason: "is an existing file; give a folder (new or existing) for the outputs".into(),
+        });
+    }
+    if let Some(file) = target.ancestors().skip(1).find(|a| a.is_file()) {
+        return Err(Error::Argument {
+            name: "--out".into(),
+            value: target.display().to_string(),
+            reason: format!(
+                "cannot create the output folder: {} is a file",
+                file.display()
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// A staged output folder.
 #[derive(Debug)]
 pub struct OutDir {
@@ -63,6 +87,7 @@ impl OutDir {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        check_target(&target)?;
         std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
         let name = target
             .file_name()

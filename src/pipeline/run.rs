@@ -436,6 +436,7 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
             ));
         }
     }
+    crate::io::check_target(&job.out)?;
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
     let jobs = job.jobs.max(1).min(tests.len());
     let next = std::sync::atomic::AtomicUsize::new(0);
