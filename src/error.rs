@@ -10,6 +10,7 @@
 
 use crate::compare::PhotoWearError;
 use crate::config::ConfigError;
+use crate::discrepancy::DiscrepancyError;
 use crate::fe::FeError;
 use crate::geometry::GeometryError;
 use crate::identify::IdentifyError;
@@ -74,6 +75,9 @@ pub enum Error {
     /// Parameter identification failed.
     #[error("{0}")]
     Identify(#[from] IdentifyError),
+    /// The discrepancy loop cannot run on this campaign.
+    #[error("{0}")]
+    Discrepancy(#[from] DiscrepancyError),
     /// A stage error with where it happened (a file, a photo, a command).
     #[error("{context}: {source}")]
     Context {

@@ -1,7 +1,7 @@
 //! treadwear: tire tread wear on block level.
 //!
 //! Data flows one way (see README, "Architecture"):
-//! `photo -> geometry -> mesh -> fe -> wear -> compare`, with `material` and
+//! `photo -> geometry -> mesh -> fe -> wear -> compare -> discrepancy`, with `material` and
 //! `identify` feeding the FE stage; `io`, `pipeline`, `report` and `cli` wire the
 //! stages together and are the only places that touch files.
 //!
@@ -18,6 +18,7 @@ pub mod io;
 pub mod polygon;
 
 pub mod compare;
+pub mod discrepancy;
 pub mod fe;
 pub mod geometry;
 pub mod identify;

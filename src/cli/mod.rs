@@ -8,6 +8,7 @@ mod bench;
 mod contour;
 mod demo;
 mod fit;
+mod loop_cmd;
 mod mesh;
 mod photos;
 mod run;
@@ -46,6 +47,8 @@ pub enum Command {
     Simulate(simulate::Args),
     /// The multi-run wear test of one test folder (re-meshing or adaptive meshing).
     Wear(wear::Args),
+    /// Close the loop on a campaign: residual -> effect the law lacks -> extended law, error before and after.
+    Loop(loop_cmd::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
     Bench(Choice<bench::What>),
 }
@@ -93,6 +96,7 @@ pub fn main() -> i32 {
         Command::Fit(a) => fit::run(&a.what),
         Command::Simulate(a) => simulate::run(a),
         Command::Wear(a) => wear::run(a),
+        Command::Loop(a) => loop_cmd::run(a),
         Command::Bench(a) => bench::run(&a.what),
     };
     match result {
@@ -124,6 +128,7 @@ pub fn exit_code(e: &Error) -> i32 {
         | Error::Material(_)
         | Error::Friction(_)
         | Error::Identify(_)
+        | Error::Discrepancy(_)
         | Error::Context { .. }
         | Error::Stage { .. } => 2,
     }

@@ -1,8 +1,10 @@
 //! friction.csv and wear.csv (docs/formats.md): the quasi-steady friction and
 //! wear characteristics, one row per test condition. Every error names the
 //! file, the line and the column. Extra numeric columns are kept (candidate
-//! covariates for the residual analysis); extra non-numeric columns are
-//! rejected, since docs/formats.md allows only numeric extras.
+//! covariates for the residual analysis, `src/discrepancy/`); an extra column
+//! with a cell that is not a number is not a covariate: it is ignored and
+//! the table says so in its `notes`. A NaN or infinite cell of an otherwise
+//! numeric extra column is an error naming the file and line.
 
 use super::error::ConfigError;
 use crate::error::Result;
@@ -38,6 +40,8 @@ pub struct FrictionTable {
     pub rows: Vec<FrictionRow>,
     /// Names of the extra numeric columns.
     pub extra_columns: Vec<String>,
+    /// What was read but not kept (an extra column that is not numeric).
+    pub notes: Vec<String>,
 }
 
 /// One row of wear.csv.
@@ -72,26 +76,39 @@ pub struct WearTable {
     pub rows: Vec<WearRow>,
     /// Names of the extra numeric columns (candidate covariates).
     pub extra_columns: Vec<String>,
+    /// What was read but not kept (an extra column that is not numeric).
+    pub notes: Vec<String>,
 }
 
-/// Parse the extra (non-contract) columns of a row as numbers.
-fn extras(t: &CsvTable, known: &[&str], line: usize, cells: &[String]) -> Result<Vec<f64>> {
-    t.header
-        .iter()
-        .enumerate()
-        .filter(|(_, h)| !known.contains(&h.as_str()))
-        .map(|(i, h)| {
-            t.parse_f64(line, h, &cells[i]).map_err(|_| {
-                t.error(
-                    line,
-                    h,
-                    format!(
-                        "extra column '{h}' must be numeric (found '{}'); docs/formats.md keeps only numeric extra columns",
-                        cells[i]
-                    ),
-                )
-            })
-        })
+/// The extra (non-contract) columns: those whose every cell reads as a
+/// number (NaN and inf included, which [`extras`] then rejects with the
+/// line) are kept as covariates, in file order; the others are ignored with
+/// a note naming the first cell that is not a number.
+fn numeric_extras(t: &CsvTable, known: &[&str]) -> (Vec<usize>, Vec<String>, Vec<String>) {
+    let (mut idx, mut names, mut notes) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, h) in t.header.iter().enumerate() {
+        if known.contains(&h.as_str()) {
+            continue;
+        }
+        match t.rows.iter().find(|(_, c)| c[i].parse::<f64>().is_err()) {
+            None => {
+                idx.push(i);
+                names.push(h.clone());
+            }
+            Some((line, cells)) => notes.push(format!(
+                "{}:{line}: extra column '{h}' is not numeric ('{}'): ignored (not a covariate)",
+                t.file.display(),
+                cells[i]
+            )),
+        }
+    }
+    (idx, names, notes)
+}
+
+/// Parse the numeric extra columns `idx` of a row (finite numbers only).
+fn extras(t: &CsvTable, idx: &[usize], line: usize, cells: &[String]) -> Result<Vec<f64>> {
+    idx.iter()
+        .map(|&i| t.parse_f64(line, &t.header[i], &cells[i]))
         .collect()
 }
 
@@ -110,15 +127,6 @@ fn positive(t: &CsvTable, c: usize, name: &str, line: usize, cells: &[String]) -
     } else {
         Err(t.error(line, name, format!("{v} must be positive")))
     }
-}
-
-/// Names of the columns that are not in `known` (candidate covariates).
-fn extra_columns(t: &CsvTable, known: &[&str]) -> Vec<String> {
-    t.header
-        .iter()
-        .filter(|h| !known.contains(&h.as_str()))
-        .cloned()
-        .collect()
 }
 
 impl FrictionTable {
@@ -142,6 +150,7 @@ impl FrictionTable {
             t.column("velocity_mm_s")?,
             t.column("mu")?,
         );
+        let (extra_idx, extra_columns, notes) = numeric_extras(t, &Self::KNOWN);
         let mut rows: Vec<FrictionRow> = Vec::new();
         for (line, cells) in &t.rows {
             let p = positive(t, cp, "pressure_mpa", *line, cells)?;
@@ -164,7 +173,7 @@ impl FrictionTable {
                 mu,
                 mu_std: opt(t, "mu_std", *line, cells)?,
                 repetitions: opt(t, "repetitions", *line, cells)?,
-                extra: extras(t, &Self::KNOWN, *line, cells)?,
+                extra: extras(t, &extra_idx, *line, cells)?,
             });
         }
         if rows.is_empty() {
@@ -173,7 +182,8 @@ impl FrictionTable {
         Ok(FrictionTable {
             file: t.file.clone(),
             rows,
-            extra_columns: extra_columns(t, &Self::KNOWN),
+            extra_columns,
+            notes,
         })
     }
 
@@ -223,6 +233,7 @@ impl WearTable {
         let cv = t.column("velocity_mm_s")?;
         let cd = t.column("sliding_distance_mm")?;
         let cm = t.column("mass_loss_mg")?;
+        let (extra_idx, extra_columns, notes) = numeric_extras(t, &Self::KNOWN);
         let mut rows = Vec::new();
         for (line, cells) in &t.rows {
             let line = *line;
@@ -239,7 +250,7 @@ impl WearTable {
                 mass_loss_std_mg: opt(t, "mass_loss_std_mg", line, cells)?,
                 repetitions: opt(t, "repetitions", line, cells)?,
                 mu: opt(t, "mu", line, cells)?,
-                extra: extras(t, &Self::KNOWN, line, cells)?,
+                extra: extras(t, &extra_idx, line, cells)?,
             });
         }
         if rows.is_empty() {
@@ -248,7 +259,8 @@ impl WearTable {
         Ok(WearTable {
             file: t.file.clone(),
             rows,
-            extra_columns: extra_columns(t, &Self::KNOWN),
+            extra_columns,
+            notes,
         })
     }
 }

@@ -374,6 +374,15 @@ pub struct WearCondition {
     pub mu_source: MuSource,
     /// Ḋ_s,exp (Eq. 59) and V̇_w,exp (Eq. 60) of the whole block.
     pub point: WearPoint,
+    /// Mean mass loss Δm (mg).
+    pub mass_loss_mg: f64,
+    /// Standard deviation of the mass loss over the repetitions (mg), if given.
+    pub mass_loss_std_mg: Option<f64>,
+    /// Repetitions behind the mean, if given.
+    pub repetitions: Option<f64>,
+    /// The extra numeric columns of wear.csv (candidate covariates), in the
+    /// order of [`WearData::covariate_names`].
+    pub covariates: Vec<f64>,
 }
 
 /// A campaign's wear characteristic, ready for the fit.
@@ -389,6 +398,11 @@ pub struct WearData {
     pub density_g_per_mm3: f64,
     /// The conditions, in file order.
     pub conditions: Vec<WearCondition>,
+    /// Header names of wear.csv's extra numeric columns (kept as candidate
+    /// covariates, docs/formats.md).
+    pub covariate_names: Vec<String>,
+    /// What the reader did not keep (an extra column that is not numeric).
+    pub notes: Vec<String>,
 }
 
 impl WearData {
@@ -503,6 +517,10 @@ pub fn read_wear_data(campaign: &Path) -> Result<WearData> {
                 r.mass_loss_mg,
                 rho,
             ),
+            mass_loss_mg: r.mass_loss_mg,
+            mass_loss_std_mg: r.mass_loss_std_mg,
+            repetitions: r.repetitions,
+            covariates: r.extra.clone(),
         });
     }
     Ok(WearData {
@@ -511,6 +529,8 @@ pub fn read_wear_data(campaign: &Path) -> Result<WearData> {
         area_mm2: area,
         density_g_per_mm3: rho,
         conditions,
+        covariate_names: wear.extra_columns.clone(),
+        notes: wear.notes.clone(),
     })
 }
 

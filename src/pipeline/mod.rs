@@ -3,6 +3,7 @@
 pub mod simulate;
 
 pub mod contour;
+pub mod discrepancy;
 pub mod fit;
 pub mod mesh;
 pub mod photos;
