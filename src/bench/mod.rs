@@ -2,6 +2,7 @@
 //! They print figures; tests never assert on time.
 
 pub mod contour;
+pub mod discrepancy;
 pub mod fe;
 pub mod material;
 pub mod mesh;

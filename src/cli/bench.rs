@@ -21,6 +21,8 @@ pub enum What {
     WearMesh(crate::bench::wear_mesh::Args),
     /// Run-in of an unworn block with rounded edges (beyond the paper).
     Runin(crate::bench::runin::Args),
+    /// False-positive rate and wall time of the discrepancy loop on null campaigns.
+    Loop(crate::bench::discrepancy::Args),
 }
 
 /// Run `treadwear bench`.
@@ -34,5 +36,6 @@ pub fn run(what: &What) -> Result<()> {
         What::Wear(a) => crate::bench::wear::run(a),
         What::WearMesh(a) => crate::bench::wear_mesh::run(a),
         What::Runin(a) => crate::bench::runin::run(a),
+        What::Loop(a) => crate::bench::discrepancy::run(a),
     }
 }

@@ -499,6 +499,27 @@ pub fn run_loop(
             break;
         }
         let c = &cands[best];
+        let mut also: Vec<String> = Vec::new();
+        for (j, o) in cands.iter().enumerate() {
+            let name = &covs[o.covariate].name;
+            if o.covariate != c.covariate && p[j] <= params.level && !also.contains(name) {
+                also.push(name.clone());
+            }
+        }
+        if !also.is_empty() {
+            let r: Vec<String> = also
+                .iter()
+                .map(|a| {
+                    let v = &covs.iter().find(|x| &x.name == a).expect("listed").values;
+                    format!("{a} (r = {:.2})", correlation(v, &covs[c.covariate].values))
+                })
+                .collect();
+            notes.push(format!(
+                "round {round}: also significant alone, but less predictive than {}: {}; these covariates are correlated with it in this campaign, so the data separate them only by the cross-validated error",
+                covs[c.covariate].name,
+                r.join(", ")
+            ));
+        }
         used.push(c.covariate);
         columns.extend(c.new_columns.iter().cloned());
         chosen.push((c.covariate, c.form, c.x0, c.kept.clone()));
