@@ -118,7 +118,7 @@ fn test_toml_reads_and_unknown_key_names_file_line_and_key() {
 
 /// A bad cell of mass.csv / wear.csv names the file, the 1-based line (with
 /// comment lines counted) and the column; extra numeric wear.csv columns are
-/// kept as covariates.
+/// kept as covariates, a non-numeric one is ignored with a note.
 #[test]
 fn bad_csv_value_names_file_line_and_column() {
     let d = campaign_dir("csv");
@@ -146,8 +146,15 @@ fn bad_csv_value_names_file_line_and_column() {
         "wear.csv",
         "pressure_mpa,velocity_mm_s,sliding_distance_mm,mass_loss_mg,batch\n0.4,10,200,2.0,A7\n",
     );
-    let e = Campaign::read(&d).unwrap_err().to_string();
-    assert!(e.contains("wear.csv:2") && e.contains("'batch'"), "{e}");
+    // A non-numeric extra column is not a covariate: ignored, with a note
+    // naming the file, the line and the column (issue 13).
+    let c = Campaign::read(&d).unwrap();
+    assert!(c.wear.extra_columns.is_empty());
+    let note = c.wear.notes.join("\n");
+    assert!(
+        note.contains("wear.csv:2") && note.contains("'batch' is not numeric"),
+        "{note}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

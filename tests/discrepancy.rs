@@ -38,7 +38,7 @@ fn grid(
     for (i, &p) in PRESSURES.iter().enumerate() {
         for (j, &v) in VELOCITIES.iter().enumerate() {
             let k = 5 * i + j;
-            let mu: f64 = 1.25 - 0.3 * p + 0.02 * (v as f64).ln();
+            let mu: f64 = 1.25 - 0.3 * p + 0.02 * v.ln();
             let d = mu * p * AREA * v;
             let x = x_of(k, mu * p * v, &mut rng);
             let sigma = noise * rng.range(0.7, 1.3);

@@ -129,7 +129,7 @@ fn run_wear(a: &WearArgs) -> Result<()> {
     };
     let out = fit_wear_campaign(&a.campaign, only, a.out.as_deref())?;
     let d = &out.data;
-    for note in d.extrapolation_notes() {
+    for note in d.extrapolation_notes().iter().chain(&d.notes) {
         eprintln!("note: {note}");
     }
     let measured = d

@@ -44,7 +44,7 @@ impl Design {
         let qr = a.qr();
         let r = qr.r();
         for j in 0..k {
-            if !(r[(j, j)].abs() > COLLINEAR_TOL * norms[j]) {
+            if r[(j, j)].abs().is_nan() || r[(j, j)].abs() <= COLLINEAR_TOL * norms[j] {
                 return None;
             }
         }
@@ -75,10 +75,7 @@ impl Design {
         let k = self.len();
         let mut x = vec![0.0; k];
         for i in (0..k).rev() {
-            let mut s = qty[i];
-            for j in i + 1..k {
-                s -= self.r[(i, j)] * x[j];
-            }
+            let s: f64 = qty[i] - (i + 1..k).map(|j| self.r[(i, j)] * x[j]).sum::<f64>();
             x[i] = s / self.r[(i, i)];
         }
         x

@@ -199,7 +199,8 @@ fn covariates(data: &CampaignData, notes: &mut Vec<String>) -> Vec<Covariate> {
             values: c.iter().map(|c| c.covariates[j]).collect(),
         })
         .collect();
-    let built: [(&str, &str, fn(&super::Condition) -> f64); 4] = [
+    type Value = fn(&super::Condition) -> f64;
+    let built: [(&str, &str, Value); 4] = [
         ("pressure_mpa", "condition", |c| c.pressure_mpa),
         ("velocity_mm_s", "condition", |c| c.velocity_mm_s),
         ("mu", "derived", |c| c.mu),

@@ -362,13 +362,13 @@ pub fn loop_html(r: &DiscrepancyReport, data: &WearData, wall_s: f64) -> String 
             .map(|(k, v)| format!("{k} = {}", sig(*v)))
             .collect();
         b.push_str(&format!(
-            "<tr><td class=n>{}</td><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{:.1} %</td><td class=n>{}</td><td>{}</td></tr>",
+            "<tr><td class=n>{}</td><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{:.1} %</td><td class=n>{:.3}</td><td>{}</td></tr>",
             c.round,
             esc(&c.name),
             esc(&p.join(", ")),
             pct(c.cv_rel_rmse),
             100.0 * c.improvement,
-            format!("{:.3}", c.p_value),
+            c.p_value,
             if c.accepted { "<b>yes</b>" } else { "no" }
         ));
     }
