@@ -428,3 +428,75 @@ fn bad_inputs_give_clear_messages() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// Effects beyond the power law on the test conditions, with lab noise
+/// (σ of ln V̇ 5.4 % x U(0.7, 1.3)), 10 seeds each: a pressure exponent
+/// p^0.4 and a curvature of the law in ln(μ p v) (c = -0.03, a bump over the
+/// grid's 5.5 decades of μ p v). Expected: an effect is found in every seed,
+/// the generating covariate is among the significant candidates of round 1
+/// in every seed and is the selected one in at least 7 of 10, and the CV
+/// error after is never above before. Why not always selected: ln Ḋ =
+/// ln μ + ln p + ln v + ln A, so with a_w re-fitted, p^b is the same law as
+/// (μ v)^-b; only μ's own variation separates a pressure exponent from a
+/// velocity or friction one, and the loop says so in a note.
+#[test]
+fn effects_on_the_conditions_are_found() {
+    type Truth = fn(&Condition) -> f64;
+    let cases: [(&str, Truth); 2] = [
+        ("pressure_mpa", |c| c.pressure_mpa.powf(0.4)),
+        ("frictional_power", |c| {
+            let u = (c.mu * c.pressure_mpa * c.velocity_mm_s / 150.0).ln();
+            (-0.03 * u * u).exp()
+        }),
+    ];
+    let mut failures = Vec::new();
+    for (want, f) in cases {
+        let (mut hits, mut significant, mut found) = (0, 0, 0);
+        for seed in 0..10 {
+            let base = grid(300 + seed, independent, |_| 1.0, 0.054);
+            let conds: Vec<Condition> = base
+                .conditions()
+                .iter()
+                .map(|c| Condition {
+                    wear_rate_mm3_s: c.wear_rate_mm3_s * f(c),
+                    ..c.clone()
+                })
+                .collect();
+            let data = CampaignData::new(conds, vec!["x".into()]).unwrap();
+            let r = run_loop(
+                &data,
+                &LoopParams {
+                    seed,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            assert!(r.model.cv_rel_rmse <= r.baseline.cv_rel_rmse);
+            found += usize::from(!r.selected().is_empty());
+            if r.candidates
+                .iter()
+                .any(|c| c.round == 1 && c.covariate == want && c.p_value <= 0.05)
+            {
+                significant += 1;
+            }
+            if r.selected().first().is_some_and(|e| e.covariate == want) {
+                hits += 1;
+            } else {
+                println!(
+                    "{want}, seed {seed}: selected {:?}",
+                    r.selected()
+                        .iter()
+                        .map(|e| e.describe())
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
+        println!("{want}: found an effect in {found}, significant in {significant}, selected in {hits} of 10 seeds");
+        if found < 10 || significant < 10 || hits < 7 {
+            failures.push(format!(
+                "{want}: found {found}, significant {significant}, selected {hits}"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
