@@ -424,7 +424,40 @@ fn bad_inputs_give_clear_messages() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("row 5") && e.contains("'x' is NaN"), "{e}");
-    for d in [d, d4, dc, dn, dnan] {
+    // friction.csv's extra columns are covariates too, matched by (p, v).
+    let df = campaign_with(
+        "friction",
+        &std::fs::read_to_string(lab_a().join("wear.csv")).unwrap(),
+    );
+    let f = std::fs::read_to_string(lab_a().join("friction.csv")).unwrap();
+    let mut row = 0;
+    let f: String = f
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') || l.trim().is_empty() {
+                l.to_string()
+            } else if l.starts_with("pressure") {
+                format!("{l},humidity_pct")
+            } else {
+                row += 1;
+                format!("{l},{}", 40 + (row * 7) % 11)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(df.join("friction.csv"), f).unwrap();
+    let o = loop_campaign(&df, &LoopParams::default(), None).unwrap();
+    assert!(
+        o.data.covariate_names.contains(&"humidity_pct".to_string()),
+        "{:?}",
+        o.data.covariate_names
+    );
+    assert!(o
+        .report
+        .candidates
+        .iter()
+        .any(|c| c.covariate == "humidity_pct"));
+    for d in [d, d4, dc, dn, dnan, df] {
         let _ = std::fs::remove_dir_all(d);
     }
 }

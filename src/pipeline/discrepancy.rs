@@ -6,6 +6,7 @@
 //! kept as covariates; the loop itself is the pure stage
 //! [`crate::discrepancy::run_loop`]. Its wall time is measured here.
 
+use crate::config::FrictionTable;
 use crate::discrepancy::{
     run_loop, CampaignData, Condition, DiscrepancyReport, Effect, Form, LoopParams,
 };
@@ -57,6 +58,56 @@ pub fn campaign_data(data: &WearData) -> Result<CampaignData> {
         .map_err(|e| Error::context(data.wear_file.display().to_string(), e))
 }
 
+/// Add friction.csv's extra numeric columns as covariates of the wear
+/// conditions, matched by (p, v) (relative tolerance 1e-9): named as in
+/// friction.csv, or `friction.NAME` when wear.csv has a column of that name.
+/// When some wear condition has no friction row at its (p, v), the columns
+/// are not used and a note says so. Without friction.csv nothing changes.
+pub fn add_friction_covariates(campaign: &Path, data: &mut WearData) -> Result<()> {
+    let path = campaign.join("friction.csv");
+    if !path.is_file() {
+        return Ok(());
+    }
+    let table = FrictionTable::read(&path)?;
+    data.notes.extend(table.notes.iter().cloned());
+    if table.extra_columns.is_empty() {
+        return Ok(());
+    }
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    let mut rows = Vec::with_capacity(data.conditions.len());
+    for c in &data.conditions {
+        match table.rows.iter().find(|r| {
+            close(r.pressure_mpa, c.pressure_mpa) && close(r.velocity_mm_s, c.velocity_mm_s)
+        }) {
+            Some(r) => rows.push(r),
+            None => {
+                data.notes.push(format!(
+                    "{}: extra columns {} not used as covariates: no row at (p = {}, v = {}) of {}:{}",
+                    path.display(),
+                    table.extra_columns.join(", "),
+                    c.pressure_mpa,
+                    c.velocity_mm_s,
+                    data.wear_file.display(),
+                    c.line
+                ));
+                return Ok(());
+            }
+        }
+    }
+    for name in &table.extra_columns {
+        let taken = data.covariate_names.contains(name);
+        data.covariate_names.push(if taken {
+            format!("friction.{name}")
+        } else {
+            name.clone()
+        });
+    }
+    for (c, r) in data.conditions.iter_mut().zip(rows) {
+        c.covariates.extend(r.extra.iter().cloned());
+    }
+    Ok(())
+}
+
 /// Run the loop on a campaign folder; with `out`, write `loop.json`,
 /// `wear_extended.toml` and `loop.html` there (staged: all or nothing).
 pub fn loop_campaign(
@@ -64,7 +115,8 @@ pub fn loop_campaign(
     params: &LoopParams,
     out: Option<&Path>,
 ) -> Result<LoopOutput> {
-    let data = read_wear_data(campaign)?;
+    let mut data = read_wear_data(campaign)?;
+    add_friction_covariates(campaign, &mut data)?;
     let cd = campaign_data(&data)?;
     let t0 = Instant::now();
     let report = run_loop(&cd, params)
