@@ -177,7 +177,6 @@ fn an_output_target_that_is_a_file_is_refused_before_any_work() {
         (f.clone(), "is an existing file"),
         (f.join("sub"), "is a file"),
     ] {
-        let t = std::time::Instant::now();
         let o = Command::new(exe())
             .args(["run", "samples/lab-a", "--quiet", "--out"])
             .arg(&out)
@@ -186,8 +185,8 @@ fn an_output_target_that_is_a_file_is_refused_before_any_work() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains(expect) && err.contains("--out"), "{err}");
-        // Refused up front: no photo was read, no run was simulated.
-        assert!(t.elapsed().as_secs_f64() < 30.0);
+        // Refused up front: nothing was written next to the file.
+        assert!(!d.join("file.partial").exists());
     }
     assert_eq!(std::fs::read_to_string(&f).unwrap(), "x");
 }
