@@ -185,8 +185,12 @@ fn an_output_target_that_is_a_file_is_refused_before_any_work() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains(expect) && err.contains("--out"), "{err}");
-        // Refused up front: nothing was written next to the file.
-        assert!(!d.join("file.partial").exists());
+        // Refused up front: no staging folder was made.
+        let staged = std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().contains(".partial-"));
+        assert!(!staged);
     }
     assert_eq!(std::fs::read_to_string(&f).unwrap(), "x");
 }
