@@ -14,9 +14,13 @@ use treadwear::synth::effects::{
 
 const STRENGTHS: [Strength; 2] = [Strength::Weak, Strength::Strong];
 
+/// A folder of its own for every call: the tests of this file run in
+/// parallel and write the same campaigns.
 fn tmp(kind: EffectKind, strength: Strength, seed: u64) -> PathBuf {
+    static CALL: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = CALL.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     std::env::temp_dir().join(format!(
-        "tw-effects-{}-{}-{seed}-{}",
+        "tw-effects-{}-{}-{seed}-{}-{k}",
         kind.name(),
         strength.name(),
         std::process::id()
