@@ -24,8 +24,17 @@ def check_page(chromium, page):
     # No network: only the SVG namespace URL may appear.
     for url in re.findall(r'(?:src|href)="(https?://[^"]+)"', html):
         errors.append(f"external resource {url}")
-    svgs = re.findall(r"<svg\b.*?</svg>", html, flags=re.S)
-    # Nested <svg> (panels) are inside their parent's match; parse the outer ones.
+    # The outermost <svg> elements (panels nest <svg> inside <svg>).
+    svgs, depth, start = [], 0, 0
+    for m in re.finditer(r"<svg\b|</svg>", html):
+        if m.group(0) == "</svg>":
+            depth -= 1
+            if depth == 0:
+                svgs.append(html[start:m.end()])
+        else:
+            if depth == 0:
+                start = m.start()
+            depth += 1
     for k, svg in enumerate(svgs):
         try:
             root = ET.fromstring(svg)

@@ -85,6 +85,13 @@ fn both_tests_of_the_bundled_campaign_with_report_and_figures() {
     assert_eq!(s["failed"], 0);
     assert_eq!(s["tests"].as_array().unwrap().len(), 2);
     assert!(out.join("index.html").is_file());
+    // The campaign-level loop is run and linked.
+    assert!(out.join("loop/loop.json").is_file());
+    assert!(s["loop_verdict"].as_str().is_some_and(|v| !v.is_empty()));
+    assert!(std::fs::read_to_string(out.join("index.html"))
+        .unwrap()
+        .contains("loop/loop.html"));
+    assert!(stdout.contains("loop:"));
 }
 
 fn copy_dir(from: &Path, to: &Path) {

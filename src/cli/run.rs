@@ -138,6 +138,11 @@ pub fn print_summary(s: &CampaignSummary) {
             d.total_wall_s
         );
     }
+    match (&s.loop_verdict, &s.loop_error) {
+        (Some(v), _) => println!("loop:    {v} (loop/loop.html)"),
+        (None, Some(e)) => println!("loop:    could not run: {e}"),
+        _ => {}
+    }
     for t in s.tests.iter().filter(|t| t.status == "failed") {
         println!("{}: FAILED: {}", t.test, t.error.as_deref().unwrap_or(""));
     }

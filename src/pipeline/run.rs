@@ -148,6 +148,10 @@ pub struct CampaignSummary {
     pub failed: usize,
     pub jobs: usize,
     pub total_wall_s: f64,
+    /// The campaign-level discrepancy loop (`loop/loop.html`): its verdict,
+    /// or why it could not run.
+    pub loop_verdict: Option<String>,
+    pub loop_error: Option<String>,
     /// The per-test summaries of the completed tests.
     #[serde(skip)]
     pub details: Vec<TestSummary>,
@@ -530,7 +534,20 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
             }),
         }
     }
+    // The loop on the campaign's wear characteristic (docs/discrepancy.md):
+    // what the wear law misses across the conditions. It does not fail the
+    // run; its error is reported instead.
+    let (loop_verdict, loop_error) = match crate::pipeline::discrepancy::loop_campaign(
+        &job.campaign,
+        &crate::discrepancy::LoopParams::default(),
+        Some(&job.out.join("loop")),
+    ) {
+        Ok(o) => (Some(o.report.verdict.clone()), None),
+        Err(e) => (None, Some(e.to_string())),
+    };
     let summary = CampaignSummary {
+        loop_verdict,
+        loop_error,
         campaign: job.campaign.display().to_string(),
         failed: entries.iter().filter(|e| e.status == "failed").count(),
         tests: entries,

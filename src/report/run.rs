@@ -461,6 +461,17 @@ pub fn campaign_index_html(s: &CampaignSummary) -> String {
         ));
     }
     h.push_str("</table>");
+    match (&s.loop_verdict, &s.loop_error) {
+        (Some(v), _) => h.push_str(&format!(
+            "<h2>What the wear law misses</h2><p>{} <a href=\"loop/loop.html\">The discrepancy loop</a> (residual against every candidate covariate, ranking).</p>",
+            esc(v)
+        )),
+        (None, Some(e)) => h.push_str(&format!(
+            "<h2>What the wear law misses</h2><p class=\"fail\">The discrepancy loop could not run: {}</p>",
+            esc(e)
+        )),
+        _ => {}
+    }
     // Mass figure across tests.
     if !s.details.is_empty() {
         let mut ser = Vec::new();
