@@ -35,9 +35,30 @@ pub struct LoopOutput {
     pub files: Vec<PathBuf>,
 }
 
+/// Name of the sliding-distance candidate ([`campaign_data`]).
+pub const SLIDING_DISTANCE: &str = "sliding_distance_mm";
+
 /// The loop's view of a campaign's wear data: one [`Condition`] per row of
-/// wear.csv, labelled `wear.csv:LINE`, with its recorded covariates.
+/// wear.csv, labelled `wear.csv:LINE`, with its recorded covariates and,
+/// when it varies over the rows, wear.csv's `sliding_distance_mm` (the
+/// distance L over which a condition's mass loss was weighed: a run-in or
+/// any history effect shows against it) as one more covariate, unless an
+/// extra column already has that name.
 pub fn campaign_data(data: &WearData) -> Result<CampaignData> {
+    let ls: Vec<f64> = data
+        .conditions
+        .iter()
+        .map(|c| c.sliding_distance_mm)
+        .collect();
+    let varies = ls
+        .iter()
+        .any(|&l| (l - ls[0]).abs() > 1e-9 * l.abs().max(ls[0].abs()));
+    let with_l =
+        !ls.is_empty() && varies && !data.covariate_names.iter().any(|n| n == SLIDING_DISTANCE);
+    let mut names = data.covariate_names.clone();
+    if with_l {
+        names.push(SLIDING_DISTANCE.into());
+    }
     let conditions = data
         .conditions
         .iter()
@@ -51,10 +72,16 @@ pub fn campaign_data(data: &WearData) -> Result<CampaignData> {
             log_sigma: c
                 .mass_loss_std_mg
                 .map(|s| s / c.mass_loss_mg / c.repetitions.unwrap_or(1.0).max(1.0).sqrt()),
-            covariates: c.covariates.clone(),
+            covariates: {
+                let mut x = c.covariates.clone();
+                if with_l {
+                    x.push(c.sliding_distance_mm);
+                }
+                x
+            },
         })
         .collect();
-    CampaignData::new(conditions, data.covariate_names.clone())
+    CampaignData::new(conditions, names)
         .map_err(|e| Error::context(data.wear_file.display().to_string(), e))
 }
 

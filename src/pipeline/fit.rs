@@ -380,6 +380,8 @@ pub struct WearCondition {
     pub mass_loss_std_mg: Option<f64>,
     /// Repetitions behind the mean, if given.
     pub repetitions: Option<f64>,
+    /// Abrasive (sliding) distance L of the weighing (mm).
+    pub sliding_distance_mm: f64,
     /// The extra numeric columns of wear.csv (candidate covariates), in the
     /// order of [`WearData::covariate_names`].
     pub covariates: Vec<f64>,
@@ -520,6 +522,7 @@ pub fn read_wear_data(campaign: &Path) -> Result<WearData> {
             mass_loss_mg: r.mass_loss_mg,
             mass_loss_std_mg: r.mass_loss_std_mg,
             repetitions: r.repetitions,
+            sliding_distance_mm: r.sliding_distance_mm,
             covariates: r.extra.clone(),
         });
     }
