@@ -355,6 +355,26 @@ pub fn confusion_text(rows: &[Scored], params: &LoopParams, wall_s: f64) -> Stri
         "held-out (leave-one-condition-out) error after <= 1.2 x the loop's noise floor, campaigns whose effect was found: {}\n",
         pct_of(fl, found.len())
     ));
+    let mut by_cov: Vec<(String, usize)> = Vec::new();
+    for r in null.iter().filter(|r| r.outcome != Outcome::Correct) {
+        let c = r.selected[0].split(':').next().unwrap_or("").to_string();
+        match by_cov.iter_mut().find(|(n, _)| *n == c) {
+            Some(x) => x.1 += 1,
+            None => by_cov.push((c, 1)),
+        }
+    }
+    if !by_cov.is_empty() {
+        let list: Vec<String> = by_cov.iter().map(|(c, k)| format!("{c} {k}")).collect();
+        s.push_str(&format!(
+            "  false positives on null campaigns by first selected covariate: {}\n",
+            list.join(", ")
+        ));
+    }
+    let nf = null.iter().filter(|r| r.floor_ok() == Some(true)).count();
+    s.push_str(&format!(
+        "  reference: null campaigns (the baseline is the true law) with held-out error <= 1.2 x noise floor: {}\n",
+        pct_of(nf, null.len())
+    ));
     let proxies = rows.iter().filter(|r| r.proxy).count();
     if proxies > 0 {
         s.push_str(&format!(
