@@ -39,8 +39,8 @@
 //!
 //! Errors: the loop's leave-one-condition-out relative RMS error is the
 //! held-out error; "CV after ≤ before" is checked on every campaign, and
-//! "held-out after ≤ 1.2 x noise floor" on every campaign scored correct
-//! with a selected effect, the noise floor being the loop's own estimate
+//! "held-out after ≤ 1.2 x noise floor" on every campaign whose effect was
+//! found (scored correct with a selected effect, `unrecorded` excluded), the noise floor being the loop's own estimate
 //! (RMS over the conditions of mass_loss_std_mg / mass_loss_mg /
 //! √repetitions, `noise_floor` of loop.json).
 
@@ -146,9 +146,13 @@ impl Scored {
         self.cv_after <= self.cv_before * (1.0 + 1e-12)
     }
 
-    /// Whether an effect was found (correct with a selection).
+    /// Whether the effect was found: correct with a selection, the kind
+    /// not `unrecorded` (there the effect can only be reported, and a
+    /// selected proxy is not the effect).
     pub fn found(&self) -> bool {
-        self.outcome == Outcome::Correct && !self.selected.is_empty()
+        self.outcome == Outcome::Correct
+            && !self.selected.is_empty()
+            && self.truth.kind != EffectKind::Unrecorded
     }
 
     /// Held-out error after ≤ 1.2 x the loop's noise floor (None without it).
