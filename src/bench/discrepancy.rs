@@ -66,7 +66,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.05)]
     pub level: f64,
     /// Instead: the confusion measurement on generated hidden-effect
-    /// campaigns (issue 13 acceptance, see the module documentation).
+    /// campaigns (issue 13 acceptance, scoring rules in docs/discrepancy.md).
     #[arg(long)]
     pub confusion: bool,
     /// With --confusion: seeds per effect kind and strength.

@@ -21,7 +21,8 @@ pub enum What {
     WearMesh(crate::bench::wear_mesh::Args),
     /// Run-in of an unworn block with rounded edges (beyond the paper).
     Runin(crate::bench::runin::Args),
-    /// False-positive rate and wall time of the discrepancy loop on null campaigns.
+    /// False-positive rate and wall time of the discrepancy loop on null campaigns;
+    /// with --confusion, its selection against the truth on hidden-effect campaigns.
     Loop(crate::bench::discrepancy::Args),
 }
 
