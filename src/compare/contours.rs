@@ -33,6 +33,7 @@
 //! runs onto, which the paper's discussion of Fig. 20b follows).
 
 use crate::geometry::Contour;
+use crate::polygon::distance_to_open_polyline;
 
 use super::photo_wear::bottom_curve;
 
@@ -180,34 +181,12 @@ fn rms(v: impl Iterator<Item = f64>) -> (f64, f64, usize) {
     ((s2 / n as f64).sqrt(), s / n as f64, n)
 }
 
-/// Distance of point `p` to the polyline `q` (segments between consecutive
-/// points).
-fn point_to_polyline(p: [f64; 2], q: &[[f64; 2]]) -> f64 {
-    let mut best = f64::INFINITY;
-    for w in q.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let l2 = dx * dx + dy * dy;
-        let t = if l2 > 0.0 {
-            (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let (ex, ey) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
-        best = best.min((ex * ex + ey * ey).sqrt());
-    }
-    if q.len() == 1 {
-        best = ((p[0] - q[0][0]).powi(2) + (p[1] - q[0][1]).powi(2)).sqrt();
-    }
-    best
-}
-
 /// Symmetric Hausdorff distance of two polylines (vertices of one against
 /// the segments of the other, both ways), mm.
 pub fn hausdorff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     let one = |p: &[[f64; 2]], q: &[[f64; 2]]| {
         p.iter()
-            .map(|&x| point_to_polyline(x, q))
+            .map(|&x| distance_to_open_polyline(x, q))
             .fold(0.0, f64::max)
     };
     one(a, b).max(one(b, a))

@@ -277,26 +277,9 @@ pub fn same_block(before: &Contour, after: &Contour) -> SameBlock {
     let ba = after.bbox();
     let y_lo = bb[1] + 0.5 * (bb[3] - bb[1]);
     let y_hi = bb[3] - 0.5;
-    let n = before.points.len();
-    let dist = |p: [f64; 2]| {
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            let (a, b) = (before.points[i], before.points[(i + 1) % n]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l2 = dx * dx + dy * dy;
-            let t = if l2 > 0.0 {
-                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let (ex, ey) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
-            best = best.min(ex * ex + ey * ey);
-        }
-        best
-    };
     let (mut s, mut k) = (0.0, 0usize);
     for &p in after.points.iter().filter(|p| p[1] > y_lo && p[1] < y_hi) {
-        s += dist(p);
+        s += crate::polygon::distance_to_polyline(p, &before.points).powi(2);
         k += 1;
     }
     SameBlock {

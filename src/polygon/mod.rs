@@ -109,6 +109,41 @@ pub fn first_self_intersection(p: &[[f64; 2]]) -> Option<(usize, usize)> {
     None
 }
 
+/// Distance from `p` to the segment `a`-`b` (to `a` when the segment has
+/// zero length).
+pub fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a[0] + t * dx - p[0]).hypot(a[1] + t * dy - p[1])
+}
+
+/// Unsigned distance from `p` to the closed polyline `poly` (the last point
+/// joins the first).
+pub fn distance_to_polyline(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| distance_to_segment(p, poly[i], poly[(i + 1) % n]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Unsigned distance from `p` to the open polyline `poly` (segments between
+/// consecutive points; a single point is its own distance).
+pub fn distance_to_open_polyline(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
+    match poly {
+        [] => f64::INFINITY,
+        [q] => distance_to_segment(p, *q, *q),
+        _ => poly
+            .windows(2)
+            .map(|w| distance_to_segment(p, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -533,29 +533,9 @@ pub fn block_shapes(p: &ShapeParams) -> Result<BlockShapes> {
     })
 }
 
-/// Shoelace area of a closed polygon (positive if counter-clockwise) and
-/// the even-odd point-in-polygon test: [`crate::polygon`].
-pub use crate::polygon::{point_in_polygon, signed_area as polygon_area};
-
-/// Unsigned distance from `p` to the closed polyline `poly`.
-pub fn distance_to_polyline(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
-    let n = poly.len();
-    let mut best = f64::INFINITY;
-    for i in 0..n {
-        let a = poly[i];
-        let b = poly[(i + 1) % n];
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let l2 = dx * dx + dy * dy;
-        let t = if l2 > 0.0 {
-            (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let (qx, qy) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
-        best = best.min(qx * qx + qy * qy);
-    }
-    best.sqrt()
-}
+/// Shoelace area, point-in-polygon test and the distance to a closed
+/// polyline: [`crate::polygon`].
+pub use crate::polygon::{distance_to_polyline, point_in_polygon, signed_area as polygon_area};
 
 #[cfg(test)]
 mod tests {
