@@ -92,6 +92,30 @@ fn both_tests_of_the_bundled_campaign_with_report_and_figures() {
         .unwrap()
         .contains("loop/loop.html"));
     assert!(stdout.contains("loop:"));
+    // lab-a's loop selects an effect: every test is rerun with the baseline
+    // and the extended law (3 runs each), errors before and after.
+    let l = json(&out.join("loop/loop.json"));
+    assert!(!l["selected"].as_array().unwrap().is_empty());
+    let tests = l["tests"].as_array().unwrap();
+    assert_eq!(tests.len(), 2, "{tests:?}");
+    for t in tests {
+        assert_eq!(t["status"], "completed", "{t}");
+        for k in [
+            "mass_rel_rmse_before",
+            "mass_rel_rmse_after",
+            "profile_rms_before_mm",
+            "profile_rms_after_mm",
+        ] {
+            let v = t[k].as_f64().unwrap_or(f64::NAN);
+            assert!(v.is_finite() && v >= 0.0, "{}: {k} = {v}", t["name"]);
+        }
+        assert_eq!(t["simulated_series_after_mg"].as_array().unwrap().len(), 3);
+        let name = t["name"].as_str().unwrap();
+        let w = json(&out.join(format!("loop/tests/{name}/wear_after/wear.json")));
+        assert!(!w["wear_law"]["extensions"].as_array().unwrap().is_empty());
+        assert!(stdout.contains(&format!("{name}: mass series")), "{stdout}");
+    }
+    assert_eq!(s["loop_tests"].as_array().unwrap().len(), 2);
 }
 
 fn copy_dir(from: &Path, to: &Path) {

@@ -74,6 +74,7 @@ fn small_test(algorithm: Algorithm, runs: usize) -> (QuadMesh, WearTest) {
         steps,
         runs,
         law: WearLaw::new(K_W, 1.0, 600.0, 20.0, NodalLaw::Density).unwrap(),
+        run_factors: Vec::new(),
         algorithm,
         density_g_per_mm3: 1.12e-3,
         solver: Params {

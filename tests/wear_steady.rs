@@ -27,6 +27,7 @@ fn small_test(
         steps,
         runs,
         law: WearLaw::new(3.9e-5, 1.0, 600.0, 20.0, NodalLaw::Density).unwrap(),
+        run_factors: Vec::new(),
         algorithm,
         density_g_per_mm3: 1.12e-3,
         solver: Params {

@@ -197,6 +197,7 @@ impl Setup {
             steps,
             runs,
             law,
+            run_factors: Vec::new(),
             algorithm: Algorithm::PostProcessing,
             density_g_per_mm3: self.density_g_per_mm3,
             solver: Params {

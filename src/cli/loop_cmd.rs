@@ -2,8 +2,9 @@
 
 use crate::discrepancy::LoopParams;
 use crate::error::Result;
-use crate::pipeline::discrepancy::{loop_campaign, summary_text};
-use std::path::PathBuf;
+use crate::pipeline::discrepancy::{loop_campaign_tests, summary_text, TestLevel};
+use crate::pipeline::run::RunJob;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `treadwear loop`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +27,15 @@ pub struct Args {
     /// Most effects added.
     #[arg(long, default_value_t = 3)]
     pub max_effects: usize,
+    /// Campaign level only: do not rerun the tests with the extended law
+    /// (by default, with --out and an effect selected, every test folder of
+    /// the campaign is simulated with the baseline and with the extended
+    /// law into OUT/tests/<test>/).
+    #[arg(long)]
+    pub campaign_only: bool,
+    /// Tests run at once in the test-level rerun (default: the cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
 }
 
 /// Run `treadwear loop`.
@@ -36,7 +46,20 @@ pub fn run(a: &Args) -> Result<()> {
         seed: a.seed,
         max_effects: a.max_effects,
     };
-    let out = loop_campaign(&a.campaign, &params, a.out.as_deref())?;
+    let names = if a.campaign_only || a.out.is_none() || !a.campaign.join("tests").is_dir() {
+        Vec::new()
+    } else {
+        crate::pipeline::run::campaign_tests(&a.campaign)?
+    };
+    let mut job = RunJob::new(
+        &a.campaign,
+        a.out.as_deref().unwrap_or(Path::new("out/loop")),
+    );
+    if let Some(j) = a.jobs {
+        job.jobs = j.max(1);
+    }
+    let level = (!names.is_empty()).then_some(TestLevel::Folders(&job, &names));
+    let out = loop_campaign_tests(&a.campaign, &params, a.out.as_deref(), level)?;
     print!("{}", summary_text(&out));
     for f in &out.files {
         println!("wrote {}", f.display());

@@ -139,7 +139,25 @@ pub fn print_summary(s: &CampaignSummary) {
         );
     }
     match (&s.loop_verdict, &s.loop_error) {
-        (Some(v), _) => println!("loop:    {v} (loop/loop.html)"),
+        (Some(v), _) => {
+            println!("loop:    {v} (loop/loop.html)");
+            for t in &s.loop_tests {
+                let pct =
+                    |v: Option<f64>| v.map_or("n/a".into(), |x| format!("{:.1} %", 100.0 * x));
+                let mm = |v: Option<f64>| v.map_or("n/a".into(), |x| format!("{x:.4} mm"));
+                match &t.error {
+                    None => println!(
+                        "         {}: mass series {} -> {}, profile RMS {} -> {} (baseline -> extended law)",
+                        t.name,
+                        pct(t.mass_rel_rmse_before),
+                        pct(t.mass_rel_rmse_after),
+                        mm(t.profile_rms_before_mm),
+                        mm(t.profile_rms_after_mm)
+                    ),
+                    Some(e) => println!("         {}: rerun failed: {e}", t.name),
+                }
+            }
+        }
         (None, Some(e)) => println!("loop:    could not run: {e}"),
         _ => {}
     }

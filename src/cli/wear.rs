@@ -28,7 +28,7 @@ pub struct Args {
     /// Runs (default: `runs` of test.toml).
     #[arg(long)]
     pub runs: Option<usize>,
-    /// Wear law file with a [wear] table (as written by `treadwear fit wear --out`).
+    /// Wear law file with a [wear] table and optional [[wear.extension]] tables (as written by `treadwear fit wear --out` or `treadwear loop --out`).
     #[arg(long, conflicts_with_all = ["k_w", "a_w"])]
     pub wear: Option<PathBuf>,
     /// k_w of the block law V̇ = k_w Ḋ^a_w (mm³/s per (N mm/s)^a_w).
@@ -135,9 +135,13 @@ pub fn run(args: &Args) -> Result<()> {
             a_w: args.a_w.unwrap_or(1.0),
         },
         (None, None) => match stage.wear {
-            Some(w) => LawSource::Values {
-                k_w: w.k_w,
-                a_w: w.a_w,
+            Some(table) => LawSource::Law {
+                table,
+                source: args
+                    .params
+                    .file
+                    .as_ref()
+                    .map_or("--params".into(), |p| p.display().to_string()),
             },
             None => LawSource::Fit,
         },
@@ -168,6 +172,22 @@ pub fn run(args: &Args) -> Result<()> {
         "wear law: k_w = {:.6e}, a_w = {}, basis block, nodal law {:?} ({})",
         r.wear_law.k_w, r.wear_law.a_w, r.wear_law.nodal_law, r.wear_law.source
     );
+    for e in &r.wear_law.extensions {
+        match (e.value, e.factor) {
+            (Some(x), Some(f)) => println!(
+                "  extension {} ({}): {} = {} from {} -> factor {:.4} on k_w",
+                e.covariate, e.form, e.covariate, x, e.source, f
+            ),
+            _ => println!(
+                "  extension {} ({}): run factors {:.4} .. {:.4} on k_w ({})",
+                e.covariate,
+                e.form,
+                e.run_factors.first().copied().unwrap_or(1.0),
+                e.run_factors.last().copied().unwrap_or(1.0),
+                e.source
+            ),
+        }
+    }
     println!(
         "test {}: p = {} MPa, v = {} mm/s, mu_sp = {:.4} ({})",
         r.test, r.pressure_mpa, r.velocity_mm_s, r.mu_sp, r.mu_sp_source

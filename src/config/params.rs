@@ -31,7 +31,20 @@
 //! k_w = 3.857e-4             # > 0
 //! a_w = 1.0                  # > 0
 //! basis = "block"            # whole-block quantities (Eq. 59)
+//!
+//! [[wear.extension]]         # optional, repeatable: V̇ = k_w Ḋ^a_w Π f_j(x_j)
+//! covariate = "temperature_rise_c"  # a column of wear.csv / friction.csv, a test
+//!                            # condition (pressure_mpa, velocity_mm_s), mu,
+//!                            # frictional_power or sliding_distance_mm
+//! form = "exponential"       # power | exponential | log_quadratic
+//! x0 = 13.1                  # reference value, f(x0) = 1
+//! b = 0.027                  # exponent / rate / linear term in ln(x/x0)
+//! # c = -0.1                 # curvature in ln(x/x0), log_quadratic only
 //! ```
+//!
+//! `treadwear loop` writes `wear_extended.toml` in this form; the `wear`
+//! stage evaluates each factor at the test's condition
+//! (`crate::pipeline::wear`).
 
 use super::campaign::Doc;
 use super::error::ConfigError;
@@ -113,8 +126,48 @@ pub enum WearBasis {
     Block,
 }
 
+/// `[[wear.extension]]`: one factor f(x) on the law
+/// ([`crate::wear::Extension`]).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExtensionTable {
+    /// Covariate name.
+    pub covariate: String,
+    /// `power`, `exponential` or `log_quadratic`.
+    pub form: String,
+    /// Reference value x0.
+    pub x0: f64,
+    /// Parameter b.
+    pub b: f64,
+    /// Parameter c (log_quadratic only).
+    pub c: Option<f64>,
+}
+
+impl ExtensionTable {
+    fn extension_with(&self, form: crate::wear::Form) -> crate::wear::Extension {
+        crate::wear::Extension {
+            covariate: self.covariate.clone(),
+            form,
+            x0: self.x0,
+            b: self.b,
+            c: self.c.unwrap_or(0.0),
+        }
+    }
+
+    /// The extension (validated when the file was read).
+    pub fn extension(&self) -> crate::wear::Extension {
+        crate::wear::Extension {
+            covariate: self.covariate.clone(),
+            form: crate::wear::Form::parse(&self.form).expect("validated when read"),
+            x0: self.x0,
+            b: self.b,
+            c: self.c.unwrap_or(0.0),
+        }
+    }
+}
+
 /// `[wear]`: the wear law V̇ = k_w Ḋ^a_w (Eq. 42).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WearLawTable {
     /// k_w (> 0).
@@ -123,6 +176,9 @@ pub struct WearLawTable {
     pub a_w: f64,
     /// What Ḋ and V̇ refer to.
     pub basis: WearBasis,
+    /// Factors on the law, `[[wear.extension]]` (none: the power law).
+    #[serde(default)]
+    pub extension: Vec<ExtensionTable>,
 }
 
 impl StageParams {
@@ -165,6 +221,28 @@ impl StageParams {
         if let Some(w) = &p.wear {
             doc.positive("wear.k_w", w.k_w)?;
             doc.positive("wear.a_w", w.a_w)?;
+            for (i, e) in w.extension.iter().enumerate() {
+                let key = format!("wear.extension[{}]", i + 1);
+                let Some(form) = crate::wear::Form::parse(&e.form) else {
+                    let names: Vec<&str> =
+                        crate::wear::Form::ALL.iter().map(|f| f.name()).collect();
+                    return Err(doc
+                        .value(
+                            &format!("{key}.form"),
+                            &e.form,
+                            format!("must be one of {}", names.join(", ")),
+                        )
+                        .into());
+                };
+                if e.covariate.trim().is_empty() {
+                    return Err(doc
+                        .value(&format!("{key}.covariate"), "\"\"", "must name a covariate")
+                        .into());
+                }
+                e.extension_with(form)
+                    .check()
+                    .map_err(|reason| doc.value(&key, &e.covariate, reason))?;
+            }
         }
         Ok(p)
     }
@@ -190,13 +268,24 @@ impl WearLawTable {
         let basis = match self.basis {
             WearBasis::Block => "block",
         };
-        format!(
+        let mut s = format!(
             "[wear]              # wear law V̇ = k_w Ḋ^a_w (Eq. 42)\n\
              k_w = {:?}\n\
              a_w = {:?}\n\
              basis = \"{basis}\"     # whole-block quantities (Eq. 59-60)\n",
             self.k_w, self.a_w
-        )
+        );
+        for e in &self.extension {
+            let form = crate::wear::Form::parse(&e.form).map_or("", |f| f.formula());
+            s.push_str(&format!(
+                "\n[[wear.extension]]  # V̇ times f(x) = {form}\ncovariate = \"{}\"\nform = \"{}\"\nx0 = {:?}\nb = {:?}\n",
+                e.covariate, e.form, e.x0, e.b
+            ));
+            if let Some(c) = e.c {
+                s.push_str(&format!("c = {c:?}\n"));
+            }
+        }
+        s
     }
 }
 

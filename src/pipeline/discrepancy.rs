@@ -13,6 +13,7 @@ use crate::discrepancy::{
 use crate::error::{Error, Result};
 use crate::io::OutDir;
 use crate::pipeline::fit::{read_wear_data, sig, WearData};
+use crate::pipeline::wear::LawSource;
 use crate::report::{panels, Plot, Scale, Series, Style, PALETTE};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
@@ -33,10 +34,12 @@ pub struct LoopOutput {
     pub toml: String,
     /// Files written (none without an output folder).
     pub files: Vec<PathBuf>,
+    /// The test level (empty unless run).
+    pub tests: Vec<crate::pipeline::test_loop::TestLoopEntry>,
 }
 
 /// Name of the sliding-distance candidate ([`campaign_data`]).
-pub const SLIDING_DISTANCE: &str = "sliding_distance_mm";
+pub use crate::wear::extension::SLIDING_DISTANCE;
 
 /// The loop's view of a campaign's wear data: one [`Condition`] per row of
 /// wear.csv, labelled `wear.csv:LINE`, with its recorded covariates and,
@@ -135,12 +138,89 @@ pub fn add_friction_covariates(campaign: &Path, data: &mut WearData) -> Result<(
     Ok(())
 }
 
+/// The value of a recorded covariate (a column of wear.csv, or of
+/// friction.csv as [`add_friction_covariates`] names it) at the condition
+/// (p, v): the mean over wear.csv's rows at that condition (relative
+/// tolerance 1e-6), with where it came from. An error when the campaign
+/// does not record the column or has no row at (p, v): an extension on a
+/// recorded covariate cannot be applied where the covariate is unknown.
+pub fn covariate_at(
+    campaign: &Path,
+    name: &str,
+    pressure_mpa: f64,
+    velocity_mm_s: f64,
+) -> Result<(f64, String)> {
+    let mut data = read_wear_data(campaign)?;
+    add_friction_covariates(campaign, &mut data)?;
+    let file = data.wear_file.display().to_string();
+    let Some(k) = data.covariate_names.iter().position(|n| n == name) else {
+        return Err(Error::config(
+            &data.wear_file,
+            format!(
+                "the wear-law extension on '{name}' needs that covariate, but the campaign records no column of that name (its extra columns: {}); remove the extension or add the column",
+                if data.covariate_names.is_empty() {
+                    "none".to_string()
+                } else {
+                    data.covariate_names.join(", ")
+                }
+            ),
+        ));
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs());
+    let rows: Vec<&crate::pipeline::fit::WearCondition> = data
+        .conditions
+        .iter()
+        .filter(|c| close(c.pressure_mpa, pressure_mpa) && close(c.velocity_mm_s, velocity_mm_s))
+        .collect();
+    if rows.is_empty() {
+        return Err(Error::config(
+            &data.wear_file,
+            format!(
+                "the wear-law extension on '{name}' needs its value at p = {pressure_mpa} MPa, v = {velocity_mm_s} mm/s, but no row of wear.csv has that condition; a recorded covariate is known only where it was recorded"
+            ),
+        ));
+    }
+    let mean = rows.iter().map(|c| c.covariates[k]).sum::<f64>() / rows.len() as f64;
+    let lines: Vec<String> = rows.iter().map(|c| c.line.to_string()).collect();
+    Ok((mean, format!("{file}:{} ({name})", lines.join(","))))
+}
+
 /// Run the loop on a campaign folder; with `out`, write `loop.json`,
 /// `wear_extended.toml` and `loop.html` there (staged: all or nothing).
+/// Campaign level only (see [`loop_campaign_tests`]).
 pub fn loop_campaign(
     campaign: &Path,
     params: &LoopParams,
     out: Option<&Path>,
+) -> Result<LoopOutput> {
+    loop_campaign_tests(campaign, params, out, None)
+}
+
+/// The tests to rerun at test level, with the job's settings.
+#[derive(Debug, Clone, Copy)]
+pub enum TestLevel<'a> {
+    /// What each test's photos and mesh gave in the main job
+    /// ([`crate::pipeline::run::prepare_test`]).
+    Prepared(
+        &'a crate::pipeline::run::RunJob,
+        &'a [std::sync::Arc<crate::pipeline::run::TestPrep>],
+    ),
+    /// Test folders whose photos and mesh are made here first, into
+    /// `out/tests/<test>/photos/` and `mesh/`.
+    Folders(&'a crate::pipeline::run::RunJob, &'a [String]),
+}
+
+/// [`loop_campaign`] and, with `tests` and `out`, the test level: when the
+/// loop selected an effect, every test is rerun with the baseline and with
+/// the extended law ([`crate::pipeline::test_loop`]) into
+/// `out/tests/<test>/`, and `loop.json`'s `tests` holds the errors before and
+/// after. With no effect selected there is nothing to rerun: `tests` stays
+/// empty and a note says so.
+pub fn loop_campaign_tests(
+    campaign: &Path,
+    params: &LoopParams,
+    out: Option<&Path>,
+    tests: Option<TestLevel>,
 ) -> Result<LoopOutput> {
     let mut data = read_wear_data(campaign)?;
     add_friction_covariates(campaign, &mut data)?;
@@ -149,14 +229,75 @@ pub fn loop_campaign(
     let report = run_loop(&cd, params)
         .map_err(|e| Error::context(data.wear_file.display().to_string(), e))?;
     let wall_s = t0.elapsed().as_secs_f64();
-    let json = loop_json(&report, wall_s);
+    let mut json = loop_json(&report, wall_s);
     let toml = extension_toml(&report, &data);
     let mut files = Vec::new();
+    let mut entries = Vec::new();
+    let mut failed = Vec::new();
     if let Some(out) = out {
         let dir = OutDir::new(out)?;
+        if let Some(level) = tests {
+            let (job, preps) = match level {
+                _ if report.selected().is_empty() => (None, Vec::new()),
+                TestLevel::Prepared(job, preps) => (Some(job), preps.to_vec()),
+                TestLevel::Folders(job, names) => {
+                    let mut preps = Vec::new();
+                    for t in names {
+                        let sub = OutDir::new(&dir.path(&format!("tests/{t}"))?)?;
+                        let hidden = indicatif::ProgressBar::hidden();
+                        match crate::pipeline::run::prepare_test(job, t, &sub, &hidden, &|_, _| {})
+                        {
+                            Ok((_, _, _, prep, _)) => {
+                                sub.commit()?;
+                                preps.push(prep);
+                            }
+                            Err(e) => {
+                                failed.push(crate::pipeline::test_loop::TestLoopEntry::failed(
+                                    t,
+                                    format!("photos or mesh: {e}"),
+                                ))
+                            }
+                        }
+                    }
+                    (Some(job), preps)
+                }
+            };
+            if report.selected().is_empty() {
+                json["tests_note"] =
+                    json!("no effect selected: the tests were not rerun (the law is the baseline)");
+            } else if let Some(job) = job.filter(|_| !preps.is_empty()) {
+                let extended =
+                    crate::config::StageParams::parse(&toml, &out.join("wear_extended.toml"))?
+                        .wear
+                        .expect("the extended law has a [wear] table");
+                let before = LawSource::Law {
+                    table: crate::config::WearLawTable {
+                        k_w: report.baseline.k_w,
+                        a_w: report.baseline.a_w,
+                        basis: crate::config::WearBasis::Block,
+                        extension: Vec::new(),
+                    },
+                    source: format!(
+                        "{} baseline (Eq. 42 fitted in log space)",
+                        out.join("loop.json").display()
+                    ),
+                };
+                let after = LawSource::Law {
+                    table: extended,
+                    source: out.join("wear_extended.toml").display().to_string(),
+                };
+                entries =
+                    crate::pipeline::test_loop::loop_tests(job, &preps, &before, &after, &dir)?;
+                entries.append(&mut failed);
+                json["tests"] = serde_json::to_value(&entries).map_err(|e| Error::Encode {
+                    what: "loop.json".into(),
+                    reason: e.to_string(),
+                })?;
+            }
+        }
         dir.write_json("loop.json", &json)?;
         dir.write("wear_extended.toml", &toml)?;
-        dir.write("loop.html", loop_html(&report, &data, wall_s))?;
+        dir.write("loop.html", loop_html(&report, &data, wall_s, &entries))?;
         let target = dir.commit()?;
         files = ["loop.json", "wear_extended.toml", "loop.html"]
             .iter()
@@ -170,6 +311,7 @@ pub fn loop_campaign(
         json,
         toml,
         files,
+        tests: entries,
     })
 }
 
@@ -180,8 +322,7 @@ fn effect_params(e: &Effect) -> Map<String, Value> {
         .collect()
 }
 
-/// `loop.json` (issue 13, item 5; `tests` stays empty until the test-level
-/// rerun exists).
+/// `loop.json`; its `tests` are filled by [`loop_campaign_tests`].
 pub fn loop_json(r: &DiscrepancyReport, wall_s: f64) -> Value {
     let candidates: Vec<Value> = r
         .candidates
@@ -253,7 +394,7 @@ pub fn loop_json(r: &DiscrepancyReport, wall_s: f64) -> Value {
 /// Eq. 42 times the factors of [`Form`]).
 pub fn extension_toml(r: &DiscrepancyReport, data: &WearData) -> String {
     let mut s = format!(
-        "# Wear law of {} with the effects found by `treadwear loop` (issue 13):\n\
+        "# Wear law of {} with the effects found by `treadwear loop`:\n\
          #   V̇ = k_w Ḋ^a_w Π f_j(x_j), Ḋ = μ p A v of the whole block (Eq. 42, 59), A = {} mm²\n\
          # fitted in log space, weighted by the repetition noise; leave-one-condition-out\n\
          # relative RMS error {:.2} % (power law alone: {:.2} %).\n",
@@ -264,25 +405,110 @@ pub fn extension_toml(r: &DiscrepancyReport, data: &WearData) -> String {
     );
     if r.selected().is_empty() {
         s.push_str("# No effect found: the power law is kept, no [[wear.extension]].\n");
+    } else {
+        s.push_str(
+            "# Each [[wear.extension]] names a column of wear.csv / friction.csv, a test\n\
+             # condition, mu, frictional_power or sliding_distance_mm (the run history).\n",
+        );
     }
-    s.push_str(&format!(
-        "[wear]\nk_w = {:?}\na_w = {:?}\nbasis = \"block\"\n",
-        r.model.k_w, r.model.a_w
-    ));
-    for e in r.selected() {
-        s.push_str(&format!(
-            "\n[[wear.extension]]\ncovariate = \"{}\"   # a column of wear.csv or a test condition\nform = \"{}\"   # f(x) = {}\nx0 = {:?}\nb = {:?}\n",
-            e.covariate,
-            e.form.name(),
-            e.form.formula(),
-            e.x0,
-            e.b
-        ));
-        if e.form == Form::LogQuadratic {
-            s.push_str(&format!("c = {:?}\n", e.c));
-        }
-    }
+    let table = crate::config::WearLawTable {
+        k_w: r.model.k_w,
+        a_w: r.model.a_w,
+        basis: crate::config::WearBasis::Block,
+        extension: r
+            .selected()
+            .iter()
+            .map(|e| crate::config::ExtensionTable {
+                covariate: e.covariate.clone(),
+                form: e.form.name().to_string(),
+                x0: e.x0,
+                b: e.b,
+                c: (e.form == Form::LogQuadratic).then_some(e.c),
+            })
+            .collect(),
+    };
+    s.push_str(&table.to_toml());
     s
+}
+
+/// The test level of `loop.html`: a table of the errors before and after
+/// and each test's mass series (weighed, baseline, extended law).
+fn test_level_html(tests: &[crate::pipeline::test_loop::TestLoopEntry]) -> String {
+    let o = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("–".to_string(), f);
+    let mut b = String::from(
+        "<h2>Tests rerun with the extended law</h2><p>Each test's wear simulation on the mesh of its \
+         photo-measured before contour, with the baseline law and with the selected effects.</p>\
+         <table><tr><th>test</th><th>mass series rel. RMS before</th><th>after</th>\
+         <th>profile RMS before (mm)</th><th>after (mm)</th><th>simulated mg before</th>\
+         <th>after</th><th>weighed mg</th></tr>",
+    );
+    for t in tests {
+        if let Some(e) = &t.error {
+            b.push_str(&format!(
+                "<tr><td>{}</td><td colspan=7>failed: {}</td></tr>",
+                esc(&t.name),
+                esc(e)
+            ));
+            continue;
+        }
+        b.push_str(&format!(
+            "<tr><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td></tr>",
+            esc(&t.name),
+            o(t.mass_rel_rmse_before, &pct),
+            o(t.mass_rel_rmse_after, &pct),
+            o(t.profile_rms_before_mm, &|v| format!("{v:.4}")),
+            o(t.profile_rms_after_mm, &|v| format!("{v:.4}")),
+            o(t.simulated_mg_before, &|v| format!("{v:.2}")),
+            o(t.simulated_mg_after, &|v| format!("{v:.2}")),
+            o(t.weighed_mg, &|v| format!("{v:.2}")),
+        ));
+    }
+    b.push_str("</table>");
+    let series = |v: &[f64]| -> Vec<(f64, f64)> {
+        v.iter()
+            .enumerate()
+            .map(|(i, &m)| ((i + 1) as f64, m))
+            .collect()
+    };
+    let plots: Vec<Plot> = tests
+        .iter()
+        .filter(|t| t.error.is_none())
+        .map(|t| Plot {
+            title: format!("{}: cumulative mass loss", t.name),
+            x_label: "run".into(),
+            y_label: "mass loss [mg]".into(),
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
+            series: vec![
+                Series {
+                    label: "weighed (mass.csv)".into(),
+                    points: t
+                        .weighed_series_mg
+                        .iter()
+                        .map(|&(r, m)| (r as f64, m))
+                        .collect(),
+                    style: Style::Markers,
+                    color: PALETTE[2].into(),
+                },
+                Series {
+                    label: "baseline law".into(),
+                    points: series(&t.simulated_series_before_mg),
+                    style: Style::Line,
+                    color: PALETTE[0].into(),
+                },
+                Series {
+                    label: "with the selected effects".into(),
+                    points: series(&t.simulated_series_after_mg),
+                    style: Style::Line,
+                    color: PALETTE[1].into(),
+                },
+            ],
+        })
+        .collect();
+    if !plots.is_empty() {
+        b.push_str(&panels(&plots, 520.0, 340.0));
+    }
+    b
 }
 
 fn pct(v: f64) -> String {
@@ -379,6 +605,26 @@ pub fn summary_text(out: &LoopOutput) -> String {
         1e3 * out.wall_s,
         r.candidates.len()
     ));
+    if !out.tests.is_empty() {
+        s.push_str(
+            "\ntests rerun (baseline -> extended law):\n  test                 mass series rel RMS      profile RMS (mm)\n",
+        );
+        let pc = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{:.2} %", 100.0 * x));
+        let mm = |v: Option<f64>| v.map_or("n/a".to_string(), |x| format!("{x:.4}"));
+        for t in &out.tests {
+            match &t.error {
+                None => s.push_str(&format!(
+                    "  {:<20} {:>9} -> {:<9}  {:>8} -> {:<8}\n",
+                    t.name,
+                    pc(t.mass_rel_rmse_before),
+                    pc(t.mass_rel_rmse_after),
+                    mm(t.profile_rms_before_mm),
+                    mm(t.profile_rms_after_mm)
+                )),
+                Some(e) => s.push_str(&format!("  {:<20} failed: {e}\n", t.name)),
+            }
+        }
+    }
     s
 }
 
@@ -391,7 +637,12 @@ fn esc(s: &str) -> String {
 /// `loop.html`: verdict, before/after, the ranking, and the residual
 /// ln(V̇_meas/V̇_law) against every candidate covariate, before (baseline)
 /// and after (the extended law).
-pub fn loop_html(r: &DiscrepancyReport, data: &WearData, wall_s: f64) -> String {
+pub fn loop_html(
+    r: &DiscrepancyReport,
+    data: &WearData,
+    wall_s: f64,
+    tests: &[crate::pipeline::test_loop::TestLoopEntry],
+) -> String {
     let mut b = String::new();
     b.push_str(&format!(
         "<h1>Discrepancy loop: {}</h1><p><b>{}</b></p>",
@@ -482,6 +733,9 @@ pub fn loop_html(r: &DiscrepancyReport, data: &WearData, wall_s: f64) -> String 
         })
         .collect();
     b.push_str(&panels(&plots, 520.0, 380.0));
+    if !tests.is_empty() {
+        b.push_str(test_level_html(tests).as_str());
+    }
     if !r.notes.is_empty() || !data.notes.is_empty() {
         b.push_str("<h2>Notes</h2><ul>");
         for n in data.notes.iter().chain(&r.notes) {

@@ -598,6 +598,7 @@ pub fn fit_wear_campaign(
         k_w: chosen.k_w,
         a_w: chosen.a_w,
         basis: WearBasis::Block,
+        extension: Vec::new(),
     };
     let toml = format!(
         "# {} law, {} error (Eq. 61) fitted to {}: R² = {:.4} (Eq. 62)\n\

@@ -9,4 +9,5 @@ pub mod mesh;
 pub mod photos;
 pub mod run;
 pub mod samples;
+pub mod test_loop;
 pub mod wear;

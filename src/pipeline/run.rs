@@ -120,6 +120,9 @@ pub struct TestSummary {
     pub simulated_mass_mg: Vec<f64>,
     /// Weighed (run, cumulative mg).
     pub weighed_mass_mg: Vec<(u32, f64)>,
+    /// What the test-level loop reuses (not written).
+    #[serde(skip)]
+    pub prep: Option<std::sync::Arc<TestPrep>>,
 }
 
 /// One test in the campaign summary.
@@ -152,6 +155,9 @@ pub struct CampaignSummary {
     /// or why it could not run.
     pub loop_verdict: Option<String>,
     pub loop_error: Option<String>,
+    /// The loop's test level: each test's errors with the baseline and the
+    /// extended law (empty when no effect was selected).
+    pub loop_tests: Vec<crate::pipeline::test_loop::TestLoopEntry>,
     /// The per-test summaries of the completed tests.
     #[serde(skip)]
     pub details: Vec<TestSummary>,
@@ -186,19 +192,43 @@ fn stage<T>(name: &str, r: Result<T>) -> Result<T> {
     r.map_err(|e| Error::context(name.to_string(), e))
 }
 
-/// Run one test into `job.out/<test>/`.
-pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
-    run_test_with(job, test, &indicatif::ProgressBar::hidden())
+/// What the comparison of a test needs from its photos and mesh, kept for
+/// the test-level loop (`crate::pipeline::test_loop`): the mesh of the
+/// before contour and the photo-measured contours.
+#[derive(Debug, Clone)]
+pub struct TestPrep {
+    /// Test folder name.
+    pub test: String,
+    /// Mesh of the photo-measured before contour.
+    pub quad: crate::mesh::QuadMesh,
+    /// Photo-measured contours (mm), the after one aligned to the before.
+    pub before_mm: crate::geometry::Contour,
+    pub after_mm: crate::geometry::Contour,
+    /// The mesh outline (the simulated before contour).
+    pub sim_before: crate::geometry::Contour,
+    /// Leading end of the block in the mesh.
+    pub leading: LeadingEnd,
+    /// Weighed (run, cumulative mg) of mass.csv.
+    pub mass_rows: Vec<(u32, f64)>,
 }
 
-/// [`run_test`] with a progress bar (stage as its message, runs as its
-/// position); stage lines go through the bar so they do not tear it.
-pub fn run_test_with(
+/// Stage walls, (name, s).
+type Walls = Vec<(String, f64)>;
+
+/// The photos and mesh stages of a test into `dir` (`photos/`, `mesh/`).
+pub fn prepare_test(
     job: &RunJob,
     test: &str,
+    dir: &OutDir,
     bar: &indicatif::ProgressBar,
-) -> Result<TestSummary> {
-    let t_all = Instant::now();
+    say: &dyn Fn(&str, String),
+) -> Result<(
+    crate::pipeline::photos::TestInputs,
+    PhotosJson,
+    MeshSummary,
+    std::sync::Arc<TestPrep>,
+    Walls,
+)> {
     let test_dir = job.campaign.join("tests").join(test);
     if !test_dir.is_dir() {
         return Err(Error::config(
@@ -211,17 +241,7 @@ pub fn run_test_with(
         .mass
         .map(|m| m.rows.iter().map(|r| (r.run, r.mass_loss_mg)).collect())
         .unwrap_or_default();
-    let dir = OutDir::new(&job.out.join(test))?;
     let mut walls = Vec::new();
-    let say = |what: &str, line: String| {
-        if job.verbose {
-            if bar.is_hidden() {
-                eprintln!("[{test}] {what}: {line}");
-            } else {
-                bar.println(format!("[{test}] {what}: {line}"));
-            }
-        }
-    };
     bar.set_message("photos");
 
     let t = Instant::now();
@@ -257,6 +277,62 @@ pub fn run_test_with(
         ),
     );
 
+    let sim_before = outline(&quad)
+        .ok_or_else(|| Error::stage("compare", "the mesh has no single closed boundary"))?;
+    let leading = match mesh.leading.side {
+        Side::MinX => LeadingEnd::MinX,
+        Side::MaxX => LeadingEnd::MaxX,
+    };
+    let prep = TestPrep {
+        test: test.to_string(),
+        quad,
+        before_mm: pair.before_mm,
+        after_mm: pair.after_mm,
+        sim_before,
+        leading,
+        mass_rows,
+    };
+    Ok((inputs, photos, mesh, std::sync::Arc::new(prep), walls))
+}
+
+/// Run one test into `job.out/<test>/`.
+pub fn run_test(job: &RunJob, test: &str) -> Result<TestSummary> {
+    run_test_with(job, test, &indicatif::ProgressBar::hidden())
+}
+
+/// [`run_test`] with a progress bar (stage as its message, runs as its
+/// position); stage lines go through the bar so they do not tear it.
+pub fn run_test_with(
+    job: &RunJob,
+    test: &str,
+    bar: &indicatif::ProgressBar,
+) -> Result<TestSummary> {
+    let t_all = Instant::now();
+    let test_dir = job.campaign.join("tests").join(test);
+    if !test_dir.is_dir() {
+        return Err(Error::config(
+            test_dir,
+            "test folder not found (expected <campaign>/tests/<name>/ as in docs/formats.md)",
+        ));
+    }
+    let dir = OutDir::new(&job.out.join(test))?;
+    let say = |what: &str, line: String| {
+        if job.verbose {
+            if bar.is_hidden() {
+                eprintln!("[{test}] {what}: {line}");
+            } else {
+                bar.println(format!("[{test}] {what}: {line}"));
+            }
+        }
+    };
+    let (inputs, photos, mesh, prep, mut walls) = prepare_test(job, test, &dir, bar, &say)?;
+    let TestPrep {
+        quad,
+        before_mm,
+        after_mm,
+        mass_rows,
+        ..
+    } = prep.as_ref().clone();
     bar.set_message("wear");
     bar.set_length(job.runs.unwrap_or(inputs.runs as usize) as u64);
     let t = Instant::now();
@@ -300,17 +376,13 @@ pub fn run_test_with(
 
     bar.set_message("compare");
     let t = Instant::now();
-    let sim_before = outline(&quad)
-        .ok_or_else(|| Error::stage("compare", "the mesh has no single closed boundary"))?;
+    let sim_before = prep.sim_before.clone();
+    let leading = prep.leading;
     let worn_path = wear_dir.join("worn_contour.csv");
     let sim_after = crate::io::read_contour_csv(&worn_path)?;
-    let leading = match mesh.leading.side {
-        Side::MinX => LeadingEnd::MinX,
-        Side::MaxX => LeadingEnd::MaxX,
-    };
     let contour = compare_contours(
-        &pair.before_mm,
-        &pair.after_mm,
+        &before_mm,
+        &after_mm,
         &sim_before,
         &sim_after,
         leading,
@@ -373,6 +445,7 @@ pub fn run_test_with(
         total_wall_s: t_all.elapsed().as_secs_f64(),
         simulated_mass_mg: simulated,
         weighed_mass_mg: mass_rows,
+        prep: Some(prep),
     };
     let nodal = std::fs::read_to_string(wear_dir.join("nodal_power.csv")).unwrap_or_default();
     let mut images = Vec::new();
@@ -537,17 +610,25 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
     // The loop on the campaign's wear characteristic (docs/discrepancy.md):
     // what the wear law misses across the conditions. It does not fail the
     // run; its error is reported instead.
-    let (loop_verdict, loop_error) = match crate::pipeline::discrepancy::loop_campaign(
-        &job.campaign,
-        &crate::discrepancy::LoopParams::default(),
-        Some(&job.out.join("loop")),
-    ) {
-        Ok(o) => (Some(o.report.verdict.clone()), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
+    // When it selects an effect, every completed test is rerun with the
+    // baseline and with the extended law (`loop/tests/`).
+    let preps: Vec<_> = details.iter().filter_map(|d| d.prep.clone()).collect();
+    let (loop_verdict, loop_error, loop_tests) =
+        match crate::pipeline::discrepancy::loop_campaign_tests(
+            &job.campaign,
+            &crate::discrepancy::LoopParams::default(),
+            Some(&job.out.join("loop")),
+            Some(crate::pipeline::discrepancy::TestLevel::Prepared(
+                job, &preps,
+            )),
+        ) {
+            Ok(o) => (Some(o.report.verdict.clone()), None, o.tests),
+            Err(e) => (None, Some(e.to_string()), Vec::new()),
+        };
     let summary = CampaignSummary {
         loop_verdict,
         loop_error,
+        loop_tests,
         campaign: job.campaign.display().to_string(),
         failed: entries.iter().filter(|e| e.status == "failed").count(),
         tests: entries,

@@ -519,6 +519,7 @@ pub fn simulated_experiment(job: &ExperimentJob) -> Result<Vec<ExperimentReport>
             k_w: pair.truth.simulation.as_ref().map_or(0.0, |s| s.k_w),
             a_w: pair.truth.simulation.as_ref().map_or(0.0, |s| s.a_w),
             basis: WearBasis::Block,
+            extension: Vec::new(),
         };
         files.texts.push((
             format!("{rel}/truth_law.toml"),

@@ -36,6 +36,11 @@ pub enum LawSource {
     Values { k_w: f64, a_w: f64 },
     /// Fitted to the campaign's `wear.csv` (linear law, relative error).
     Fit,
+    /// A law in memory (with its extensions) and what to call its source.
+    Law {
+        table: crate::config::WearLawTable,
+        source: String,
+    },
 }
 
 /// Inputs of one wear test.
@@ -108,12 +113,125 @@ pub struct WearReport {
 /// The law as used.
 #[derive(Debug, Clone, Serialize)]
 pub struct LawReport {
+    /// k_w as given (at the extensions' references x0).
     pub k_w: f64,
     pub a_w: f64,
     pub basis: &'static str,
     pub nodal_law: NodalLaw,
     /// Where it came from.
     pub source: String,
+    /// The law's extensions as applied to this test (empty: none).
+    pub extensions: Vec<AppliedExtension>,
+    /// k_w times the constant factors of the extensions: the k_w the
+    /// solver used (times the run factor of run-history extensions).
+    pub k_w_effective: f64,
+}
+
+/// One `[[wear.extension]]` evaluated for a test.
+#[derive(Debug, Clone, Serialize)]
+pub struct AppliedExtension {
+    pub covariate: String,
+    pub form: &'static str,
+    pub x0: f64,
+    pub b: f64,
+    pub c: f64,
+    /// The covariate's value at the test's condition (none for the run
+    /// history, which changes run by run).
+    pub value: Option<f64>,
+    /// f(value), the factor on k_w (none for the run history).
+    pub factor: Option<f64>,
+    /// Per run: the factor on k_w ([`crate::wear::history_run_factors`];
+    /// empty unless the covariate is the run history).
+    pub run_factors: Vec<f64>,
+    /// Where the value came from.
+    pub source: String,
+}
+
+/// The test's value of each extension's covariate and the factor it gives:
+/// `pressure_mpa`, `velocity_mm_s`, `mu` (μ_sp at the test's condition),
+/// `frictional_power` (μ p A v of the whole block, Eq. 59) from the test;
+/// `sliding_distance_mm` (the run history) as run factors; any other name
+/// is a recorded covariate, taken from wear.csv's rows at the test's
+/// (p, v) ([`crate::pipeline::discrepancy::covariate_at`]). Choice: a
+/// campaign-level effect is a factor of the whole-block law, so it is
+/// applied to the test as one factor on k_w at the test's nominal
+/// condition, not to the local nodal fields.
+#[allow(clippy::too_many_arguments)]
+fn apply_extensions(
+    extensions: &[crate::wear::Extension],
+    campaign: &Path,
+    case: &TestCase,
+    mu: f64,
+    area_mm2: f64,
+    track_mm: f64,
+    runs: usize,
+    source: &str,
+) -> Result<(f64, Vec<f64>, Vec<AppliedExtension>)> {
+    use crate::wear::extension::SLIDING_DISTANCE;
+    let bad = |e: &crate::wear::Extension, reason: String| Error::Argument {
+        name: "wear law".into(),
+        value: format!(
+            "[[wear.extension]] covariate = \"{}\" of {source}",
+            e.covariate
+        ),
+        reason,
+    };
+    let mut constant = 1.0;
+    let mut history = Vec::new();
+    let mut applied = Vec::new();
+    for e in extensions {
+        let (p, v) = (case.pressure_mpa, case.velocity_mm_s);
+        let value = match e.covariate.as_str() {
+            SLIDING_DISTANCE => None,
+            "pressure_mpa" => Some((p, "test.toml pressure_mpa".to_string())),
+            "velocity_mm_s" => Some((v, "test.toml velocity_mm_s".to_string())),
+            "mu" => Some((
+                mu,
+                "μ_sp at the test's condition (friction.csv)".to_string(),
+            )),
+            "frictional_power" => Some((
+                mu * p * area_mm2 * v,
+                format!("μ p A v with A = {area_mm2} mm² (Eq. 59)"),
+            )),
+            name => Some(crate::pipeline::discrepancy::covariate_at(
+                campaign, name, p, v,
+            )?),
+        };
+        let mut a = AppliedExtension {
+            covariate: e.covariate.clone(),
+            form: e.form.name(),
+            x0: e.x0,
+            b: e.b,
+            c: e.c,
+            value: None,
+            factor: None,
+            run_factors: Vec::new(),
+            source: String::new(),
+        };
+        match value {
+            Some((x, from)) => {
+                let f = e.factor_at(x).map_err(|r| bad(e, r))?;
+                constant *= f;
+                a.value = Some(x);
+                a.factor = Some(f);
+                a.source = from;
+            }
+            None => {
+                a.run_factors = crate::wear::history_run_factors(&[e], track_mm, runs)
+                    .map_err(|r| bad(e, r))?;
+                a.source = format!("cumulative abrasive distance, {track_mm} mm per run");
+                history.push(e);
+            }
+        }
+        applied.push(a);
+    }
+    let run_factors = if history.is_empty() {
+        Vec::new()
+    } else {
+        crate::wear::history_run_factors(&history, track_mm, runs)
+            .map_err(|r| bad(history[0], r))?
+    };
+    Ok((constant, run_factors, applied))
 }
 
 /// One run with its wall time.
@@ -124,20 +242,31 @@ pub struct RunReport {
     pub wall_s: f64,
 }
 
-/// Resolve the wear law: (k_w, a_w, description).
-fn resolve_law(source: &LawSource, campaign: &Path) -> Result<(f64, f64, String)> {
+/// The resolved law: k_w, a_w, its extensions and where it came from.
+type Resolved = (f64, f64, Vec<crate::wear::Extension>, String);
+
+/// Resolve the wear law.
+fn resolve_law(source: &LawSource, campaign: &Path) -> Result<Resolved> {
     match source {
         LawSource::File(p) => {
             let t = read_wear_law(p)?;
-            Ok((t.k_w, t.a_w, format!("{}", p.display())))
+            let ext = t.extension.iter().map(|e| e.extension()).collect();
+            Ok((t.k_w, t.a_w, ext, format!("{}", p.display())))
         }
-        LawSource::Values { k_w, a_w } => Ok((*k_w, *a_w, "--k-w/--a-w".into())),
+        LawSource::Values { k_w, a_w } => Ok((*k_w, *a_w, Vec::new(), "--k-w/--a-w".into())),
+        LawSource::Law { table, source } => Ok((
+            table.k_w,
+            table.a_w,
+            table.extension.iter().map(|e| e.extension()).collect(),
+            source.clone(),
+        )),
         LawSource::Fit => {
             let (form, measure) = crate::pipeline::fit::RECOMMENDED;
             let f = crate::pipeline::fit::fit_wear_campaign(campaign, Some((form, measure)), None)?;
             Ok((
                 f.chosen.k_w,
                 f.chosen.a_w,
+                Vec::new(),
                 format!(
                     "fitted to {} (linear law, relative error, R² = {:.4}; give --wear FILE or --k-w to choose)",
                     f.data.wear_file.display(),
@@ -184,10 +313,23 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
             reason: "a wear test needs at least one run".into(),
         });
     }
-    let (k_w, a_w, law_source) = resolve_law(&req.law, &req.campaign)?;
+    let (k_w, a_w, extensions, law_source) = resolve_law(&req.law, &req.campaign)?;
     let block = campaign.block;
+    let mu = campaign
+        .friction
+        .mu_sp(case.pressure_mpa, case.velocity_mm_s)?;
+    let (factor, run_factors, applied) = apply_extensions(
+        &extensions,
+        &req.campaign,
+        &case,
+        mu.mu,
+        block.length_mm * block.width_mm,
+        campaign.rig.abrasive_track_mm,
+        runs,
+        &law_source,
+    )?;
     let law = WearLaw::new(
-        k_w,
+        k_w * factor,
         a_w,
         block.length_mm * block.width_mm,
         block.width_mm,
@@ -198,9 +340,6 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         value: format!("k_w = {k_w}, a_w = {a_w}"),
         reason: format!("{e} (from {law_source})"),
     })?;
-    let mu = campaign
-        .friction
-        .mu_sp(case.pressure_mpa, case.velocity_mm_s)?;
     if let Some(note) = &mu.note {
         // A wear test at a condition the friction measurements do not
         // cover would run on a guessed μ_sp: refused, not warned.
@@ -228,6 +367,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         steps,
         runs,
         law,
+        run_factors,
         algorithm: req.algorithm,
         density_g_per_mm3: block.density_g_per_mm3,
         solver: Params {
@@ -327,6 +467,8 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
             basis: "block",
             nodal_law: req.nodal_law,
             source: law_source,
+            extensions: applied,
+            k_w_effective: k_w * factor,
         },
         pressure_mpa: case.pressure_mpa,
         velocity_mm_s: case.velocity_mm_s,

@@ -80,6 +80,10 @@ pub struct WearTest {
     pub runs: usize,
     /// Wear law.
     pub law: WearLaw,
+    /// Factor on k_w of each run (run i uses `run_factors[i - 1]`; empty:
+    /// 1 for every run): the run-history extensions of the law
+    /// ([`super::extension::history_run_factors`]).
+    pub run_factors: Vec<f64>,
     /// Re-meshing or adaptive meshing.
     pub algorithm: Algorithm,
     /// Rubber density (g/mm³).
@@ -227,6 +231,19 @@ pub fn run_wear_test(
             test.density_g_per_mm3
         )));
     }
+    if !test.run_factors.is_empty()
+        && (test.run_factors.len() != test.runs
+            || test
+                .run_factors
+                .iter()
+                .any(|f| !(f.is_finite() && *f > 0.0)))
+    {
+        return Err(WearError::Invalid(format!(
+            "run factors: {} given for {} runs; each must be finite and > 0",
+            test.run_factors.len(),
+            test.runs
+        )));
+    }
     let fe = |source| WearError::Fe { run: 1, source };
     let model0 = Model::block(mesh, material).map_err(fe)?;
     let candidates = model0.candidates.clone();
@@ -246,10 +263,24 @@ pub fn run_wear_test(
     let mut runs = Vec::new();
     let mut cumulative = 0.0;
     for run in 1..=test.runs {
+        let scaled;
+        let this = match test.run_factors.get(run - 1) {
+            Some(&f) if f != 1.0 => {
+                scaled = WearTest {
+                    law: WearLaw {
+                        k_w: test.law.k_w * f,
+                        ..test.law
+                    },
+                    ..test.clone()
+                };
+                &scaled
+            }
+            _ => test,
+        };
         match one_run(
             &current,
             material,
-            test,
+            this,
             &remesher,
             &topology,
             &candidates,
