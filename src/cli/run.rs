@@ -156,6 +156,9 @@ pub fn print_summary(s: &CampaignSummary) {
                     ),
                     Some(e) => println!("         {}: rerun failed: {e}", t.name),
                 }
+                if let Some(n) = &t.not_attributed {
+                    println!("         {}: not attributed: {n}", t.name);
+                }
             }
         }
         (None, Some(e)) => println!("loop:    could not run: {e}"),

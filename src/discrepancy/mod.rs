@@ -10,6 +10,8 @@
 //!   the wear law of Eq. 42, V̇ = k_w Ḋ^a_w f(x).
 //! * [`linear`]: weighted least squares in log space with the closed-form
 //!   leave-one-out residuals.
+//! * [`series`]: the test level's check of a weighed mass series for a
+//!   trend over the runs against the simulation.
 //! * [`select`]: the loop itself: baseline, candidates, leave-one-condition-
 //!   out cross-validation, the residual permutation test with a max-statistic
 //!   correction, forward selection, and what could not be attributed.
@@ -23,6 +25,7 @@ pub mod effect;
 mod error;
 pub mod linear;
 pub mod select;
+pub mod series;
 mod stats;
 
 pub use data::{CampaignData, Condition};

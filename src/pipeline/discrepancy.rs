@@ -462,6 +462,12 @@ fn test_level_html(tests: &[crate::pipeline::test_loop::TestLoopEntry]) -> Strin
             o(t.simulated_mg_after, &|v| format!("{v:.2}")),
             o(t.weighed_mg, &|v| format!("{v:.2}")),
         ));
+        if let Some(n) = &t.not_attributed {
+            b.push_str(&format!(
+                "<tr><td></td><td colspan=7>Not attributed: {}</td></tr>",
+                esc(n)
+            ));
+        }
     }
     b.push_str("</table>");
     let series = |v: &[f64]| -> Vec<(f64, f64)> {
@@ -622,6 +628,9 @@ pub fn summary_text(out: &LoopOutput) -> String {
                     mm(t.profile_rms_after_mm)
                 )),
                 Some(e) => s.push_str(&format!("  {:<20} failed: {e}\n", t.name)),
+            }
+            if let Some(n) = &t.not_attributed {
+                s.push_str(&format!("  {:<20} not attributed: {n}\n", ""));
             }
         }
     }

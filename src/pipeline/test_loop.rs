@@ -13,6 +13,7 @@
 //! by its effects only.
 
 use crate::compare::{compare_contours, CompareParams};
+use crate::discrepancy::series::{series_trend, SeriesTrend};
 use crate::error::{Error, Result};
 use crate::io::OutDir;
 use crate::pipeline::run::{RunJob, TestPrep};
@@ -55,6 +56,12 @@ pub struct TestLoopEntry {
     /// Simulated cumulative mg per run, before and after.
     pub simulated_series_before_mg: Vec<f64>,
     pub simulated_series_after_mg: Vec<f64>,
+    /// Trend of ln(weighed / simulated) over ln(run) with the extended law
+    /// ([`crate::discrepancy::series::series_trend`]).
+    pub series_trend_after: Option<SeriesTrend>,
+    /// What the extended law leaves unexplained in this test's series: a
+    /// trend over the runs at the 5 % level, stated, not fitted.
+    pub not_attributed: Option<String>,
 }
 
 impl TestLoopEntry {
@@ -74,8 +81,31 @@ impl TestLoopEntry {
             weighed_series_mg: Vec::new(),
             simulated_series_before_mg: Vec::new(),
             simulated_series_after_mg: Vec::new(),
+            series_trend_after: None,
+            not_attributed: None,
         }
     }
+}
+
+/// Level of the series-trend screen.
+pub const SERIES_LEVEL: f64 = 0.05;
+
+/// The trend of the weighed against the simulated series, and the remark
+/// when it is significant at [`SERIES_LEVEL`].
+fn trend(weighed: &[(u32, f64)], simulated: &[f64]) -> (Option<SeriesTrend>, Option<String>) {
+    let pts: Vec<(u32, f64, f64)> = weighed
+        .iter()
+        .filter(|(r, _)| *r >= 1 && (*r as usize) <= simulated.len())
+        .map(|&(r, w)| (r, w, simulated[r as usize - 1]))
+        .collect();
+    let t = series_trend(&pts, 1);
+    let note = t.filter(|t| t.p_value <= SERIES_LEVEL).map(|t| {
+        format!(
+            "the weighed mass series departs from the simulation by a trend over the runs: weighed/simulated ∝ run^{:.3} (r = {:.2}, permutation p = {:.4} over {} weighings); the law has no term for it (a run-in, glazing or wear of the abrasive would show so)",
+            t.slope, t.r, t.p_value, t.n
+        )
+    });
+    (t, note)
 }
 
 /// sqrt(mean over the weighed runs r of ((s_r - w_r) / w_r)²), with s_r the
@@ -177,21 +207,26 @@ pub fn loop_tests(
             let p = &preps[k];
             let weighed_mg = p.mass_rows.last().map(|r| r.1);
             match r {
-                Ok((b, a)) => TestLoopEntry {
-                    name: p.test.clone(),
-                    status: "completed",
-                    error: None,
-                    mass_rel_rmse_before: b.mass_rel_rmse,
-                    mass_rel_rmse_after: a.mass_rel_rmse,
-                    profile_rms_before_mm: Some(b.profile_rms_mm),
-                    profile_rms_after_mm: Some(a.profile_rms_mm),
-                    simulated_mg_before: b.simulated_mg.last().copied(),
-                    simulated_mg_after: a.simulated_mg.last().copied(),
-                    weighed_mg,
-                    weighed_series_mg: p.mass_rows.clone(),
-                    simulated_series_before_mg: b.simulated_mg,
-                    simulated_series_after_mg: a.simulated_mg,
-                },
+                Ok((b, a)) => {
+                    let (series_trend_after, not_attributed) = trend(&p.mass_rows, &a.simulated_mg);
+                    TestLoopEntry {
+                        name: p.test.clone(),
+                        status: "completed",
+                        error: None,
+                        mass_rel_rmse_before: b.mass_rel_rmse,
+                        mass_rel_rmse_after: a.mass_rel_rmse,
+                        profile_rms_before_mm: Some(b.profile_rms_mm),
+                        profile_rms_after_mm: Some(a.profile_rms_mm),
+                        simulated_mg_before: b.simulated_mg.last().copied(),
+                        simulated_mg_after: a.simulated_mg.last().copied(),
+                        weighed_mg,
+                        weighed_series_mg: p.mass_rows.clone(),
+                        simulated_series_before_mg: b.simulated_mg,
+                        simulated_series_after_mg: a.simulated_mg,
+                        series_trend_after,
+                        not_attributed,
+                    }
+                }
                 Err(e) => TestLoopEntry {
                     weighed_mg,
                     weighed_series_mg: p.mass_rows.clone(),
