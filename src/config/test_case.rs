@@ -99,6 +99,16 @@ impl TestCase {
             return Err(doc.value("runs", runs, "must be at least 1").into());
         }
         doc.optional("photo.block_length_mm", raw.photo.block_length_mm)?;
+        for (key, v) in [
+            ("photo.top_y_px", raw.photo.top_y_px),
+            ("photo.seed_px", raw.photo.seed_px),
+        ] {
+            if let Some(x) = v.iter().flatten().find(|x| !(x.is_finite() && **x >= 0.0)) {
+                let v = v.map_or(String::new(), |v| format!("[{}, {}]", v[0], v[1]));
+                let reason = format!("{x} is not a pixel position (a finite number >= 0)");
+                return Err(doc.value(key, v, reason).into());
+            }
+        }
         let mass = dir.join("mass.csv");
         Ok(TestCase {
             dir: dir.to_path_buf(),

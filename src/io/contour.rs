@@ -42,6 +42,22 @@ pub fn parse_contour_csv(text: &str, file: &Path) -> Result<Contour> {
             ),
         ));
     }
+    if !crate::polygon::signed_area(&pts).is_finite() {
+        // |x| or |y| near f64::MAX: the area (and every length) overflows
+        let (k, c) = (0..pts.len())
+            .flat_map(|k| [(k, 0), (k, 1)])
+            .max_by(|a, b| pts[a.0][a.1].abs().total_cmp(&pts[b.0][b.1].abs()))
+            .unwrap_or((0, 0));
+        return Err(Error::csv(
+            file,
+            lines[k],
+            ["x_mm", "y_mm"][c],
+            format!(
+                "{} mm is too large: the contour's area overflows",
+                pts[k][c]
+            ),
+        ));
+    }
     if let Some((i, j, at)) = segments_cross(&pts) {
         let m = pts.len();
         return Err(Error::csv(

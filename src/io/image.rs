@@ -3,8 +3,13 @@
 use crate::error::{Error, Result};
 use std::path::Path;
 
+/// Largest photo [`read_photo`] decodes, in pixels (100 Mpx: a 3 x 8-bit
+/// image of 300 MB). A header claiming more is refused before any pixel
+/// memory is allocated.
+pub const MAX_PHOTO_PIXELS: u64 = 100_000_000;
+
 /// Read a side photo (PNG or JPEG) as RGB; errors name the file and say
-/// whether it is unreadable, of another format, or damaged.
+/// whether it is unreadable, of another format, too large, or damaged.
 pub fn read_photo(path: &Path) -> Result<image::RgbImage> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let format = match image::guess_format(&bytes) {
@@ -22,10 +27,22 @@ pub fn read_photo(path: &Path) -> Result<image::RgbImage> {
             })
         }
     };
-    let img = image::load_from_memory_with_format(&bytes, format).map_err(|e| Error::Image {
+    let damaged = |e: image::ImageError| Error::Image {
         file: path.to_path_buf(),
         reason: format!("{e} (the file is damaged or not a supported image)"),
-    })?;
+    };
+    let reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), format);
+    let (w, h) = reader.into_dimensions().map_err(damaged)?;
+    if u64::from(w) * u64::from(h) > MAX_PHOTO_PIXELS {
+        return Err(Error::Image {
+            file: path.to_path_buf(),
+            reason: format!(
+                "the header says {w} x {h} px; photos of more than {} Mpx are refused before decoding (a damaged header, or scale the photo down)",
+                MAX_PHOTO_PIXELS / 1_000_000
+            ),
+        });
+    }
+    let img = image::load_from_memory_with_format(&bytes, format).map_err(damaged)?;
     Ok(img.to_rgb8())
 }
 

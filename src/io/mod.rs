@@ -9,7 +9,7 @@ mod outdir;
 
 pub use contour::{parse_contour_csv, read_contour_csv, write_contour_csv};
 pub use csv::{read_csv, CsvTable};
-pub use image::{png_bytes, read_photo};
+pub use image::{png_bytes, read_photo, MAX_PHOTO_PIXELS};
 pub use outdir::{check_target, remove_all_staging, OutDir};
 
 use crate::error::{Error, Result};

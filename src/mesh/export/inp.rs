@@ -410,6 +410,27 @@ impl Reader<'_> {
                     format!("GENERATE {a}, {b}, {step}: need first <= last and increment > 0"),
                 ));
             }
+            // Every id of the range must be defined above, so a range longer
+            // than the ids defined is refused at its first undefined id,
+            // without listing the range (`1, 18446744073709551615`).
+            let (known, what) = if is_node {
+                (&self.node_ids, "node")
+            } else {
+                (&self.element_ids, "element")
+            };
+            if (b - a) / step >= known.len() {
+                if let Some(i) = (a..=b)
+                    .step_by(step)
+                    .take(known.len() + 1)
+                    .find(|i| !known.contains_key(i))
+                {
+                    return Err(err(
+                        file,
+                        line_no,
+                        format!("set {name} lists {what} {i}, which is not defined (above)"),
+                    ));
+                }
+            }
             ids.extend((a..=b).step_by(step));
         } else {
             for tok in toks.iter().filter(|t| !t.is_empty()) {
@@ -559,28 +580,39 @@ fn check_grid(
     let Some((Grid { nx, ny }, nz, line)) = grid else {
         return Ok(());
     };
+    // Node and element counts of the grid; `None` if they overflow (a
+    // damaged line: no file has that many).
+    let count = |dims: &[usize]| dims.iter().try_fold(1usize, |p, &d| p.checked_mul(d));
     let (n, e, says) = match (solid, nz) {
         (false, None) => (
-            (nx + 1) * (ny + 1),
-            nx * ny,
+            count(&[nx.saturating_add(1), ny.saturating_add(1)]),
+            count(&[nx, ny]),
             format!("nx = {nx}, ny = {ny}"),
         ),
         (true, Some(nz)) => (
-            (nx + 1) * (ny + 1) * (nz + 1),
-            nx * ny * nz,
+            count(&[
+                nx.saturating_add(1),
+                ny.saturating_add(1),
+                nz.saturating_add(1),
+            ]),
+            count(&[nx, ny, nz]),
             format!("nx = {nx}, ny = {ny}, nz = {nz}"),
         ),
         (false, Some(_)) => return Err(err(file, line, "nz on the grid line of a plane mesh")),
         (true, None) => return Err(err(file, line, "the grid line of a 3D mesh needs nz = ..")),
     };
-    if (n, e) == (nodes, elements) {
-        Ok(())
-    } else {
-        Err(err(
+    match (n, e) {
+        (Some(n), Some(e)) if (n, e) == (nodes, elements) => Ok(()),
+        (Some(n), Some(e)) => Err(err(
             file,
             line,
             format!("the grid line says {says}: {n} nodes and {e} elements, the file has {nodes} and {elements}"),
-        ))
+        )),
+        _ => Err(err(
+            file,
+            line,
+            format!("the grid line says {says}: more nodes than can be counted, the file has {nodes} nodes and {elements} elements"),
+        )),
     }
 }
 
