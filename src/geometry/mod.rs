@@ -3,7 +3,9 @@
 mod bspline;
 mod error;
 pub mod orient;
+pub mod resample;
 mod seed;
+pub mod triangulate;
 mod validate;
 
 pub use crate::polygon::Contour;
