@@ -735,8 +735,8 @@ fn png_with_size(b: &[u8], w: u32, h: u32) -> Vec<u8> {
 /// A JPEG whose frame header claims `w` x `h` pixels.
 fn jpeg_with_size(b: &[u8], w: u16, h: u16) -> Vec<u8> {
     let mut v = b.to_vec();
-    if let Some(i) = (0..v.len().saturating_sub(9))
-        .find(|&i| v[i] == 0xFF && matches!(v[i + 1], 0xC0..=0xC2))
+    if let Some(i) =
+        (0..v.len().saturating_sub(9)).find(|&i| v[i] == 0xFF && matches!(v[i + 1], 0xC0..=0xC2))
     {
         v[i + 5..i + 7].copy_from_slice(&h.to_be_bytes());
         v[i + 7..i + 9].copy_from_slice(&w.to_be_bytes());
@@ -1032,22 +1032,28 @@ fn check_all(n: usize, print: bool) {
             .collect();
         hs.into_iter().flat_map(|h| h.join().unwrap()).collect()
     });
-    let mut failures = Vec::new();
+    let (mut failures, mut total) = (Vec::new(), 0);
     for (name, t) in &results {
         let panics = t.failures.iter().filter(|f| f.contains(": PANIC ")).count();
         if print {
-            println!(
+            // written to the process's stdout, past the test harness's
+            // capture, so that the plain `-- --ignored` run shows the lines
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stdout().lock(),
                 "fuzz {name}: {} inputs, {} ok, {} err, {panics} panics",
-                t.inputs, t.ok, t.err
+                t.inputs,
+                t.ok,
+                t.err
             );
         }
         assert!(t.inputs >= n);
+        total += t.failures.len();
         failures.extend(t.failures.iter().take(5).cloned());
     }
     assert!(
         failures.is_empty(),
-        "{} failures:\n{}",
-        failures.len(),
+        "{total} failures (at most 5 per reader shown):\n{}",
         failures.join("\n")
     );
 }
@@ -1058,7 +1064,7 @@ fn readers_never_panic_quick() {
 }
 
 #[test]
-#[ignore = "10 000 inputs per reader (about a minute): cargo test --release --test fuzz_readers -- --ignored"]
+#[ignore = "10 000 inputs per reader (a few minutes): cargo test --release --test fuzz_readers -- --ignored"]
 fn readers_never_panic_full() {
     check_all(FULL, true);
 }
