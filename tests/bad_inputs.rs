@@ -129,7 +129,7 @@ fn copy_recursive(from: &Path, to: &Path) -> Result<(), String> {
 
 fn parse_hex(hex: &str) -> Result<Vec<u8>, String> {
     let digits: Vec<char> = hex.chars().filter(|c| !c.is_whitespace()).collect();
-    if digits.len() % 2 != 0 {
+    if !digits.len().is_multiple_of(2) {
         return Err(format!("hex `{hex}` has an odd number of digits"));
     }
     digits
