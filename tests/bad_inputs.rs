@@ -56,6 +56,11 @@ struct Case {
     timeout_s: Option<f64>,
     #[serde(default)]
     stdin: Option<String>,
+    /// A known defect: the case states the right outcome, the program does
+    /// not give it yet. It is reported, not failed; passing fails (remove
+    /// the key then).
+    #[serde(default)]
+    defect: Option<String>,
     /// Set by the runner: the catalogue file the case came from.
     #[serde(skip)]
     source: String,
@@ -93,6 +98,8 @@ enum Op {
     Image {
         file: String,
         transform: String,
+        #[serde(default)]
+        to: Option<String>,
     },
 }
 
@@ -141,7 +148,7 @@ fn parse_hex(hex: &str) -> Result<Vec<u8>, String> {
         .collect()
 }
 
-fn transform_image(path: &Path, transform: &str) -> Result<(), String> {
+fn transform_image(path: &Path, transform: &str, to: &Path) -> Result<(), String> {
     let img = image::open(path).map_err(|e| format!("open image {}: {e}", path.display()))?;
     let out = match transform {
         "rot90" => img.rotate90(),
@@ -149,6 +156,7 @@ fn transform_image(path: &Path, transform: &str) -> Result<(), String> {
         "rot270" => img.rotate270(),
         "flipv" => img.flipv(),
         "fliph" => img.fliph(),
+        "none" => img,
         t => {
             if let Some(wh) = t.strip_prefix("resize:") {
                 let (w, h) = wh
@@ -168,15 +176,32 @@ fn transform_image(path: &Path, transform: &str) -> Result<(), String> {
                 let w = ((img.width() as f64 * f).round() as u32).max(1);
                 let h = ((img.height() as f64 * f).round() as u32).max(1);
                 img.resize_exact(w, h, image::imageops::FilterType::Triangle)
+            } else if let Some(r) = t.strip_prefix("crop:") {
+                let v: Vec<u32> = r
+                    .split(',')
+                    .map(|x| x.trim().parse::<u32>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("transform `{t}`: expected crop:X,Y,W,H in px"))?;
+                let [x, y, w, h] = v[..] else {
+                    return Err(format!("transform `{t}`: expected crop:X,Y,W,H in px"));
+                };
+                if x + w > img.width() || y + h > img.height() || w == 0 || h == 0 {
+                    return Err(format!(
+                        "transform `{t}`: outside the {}x{} image",
+                        img.width(),
+                        img.height()
+                    ));
+                }
+                img.crop_imm(x, y, w, h)
             } else {
                 return Err(format!(
-                    "unknown transform `{t}` (rot90, rot180, rot270, flipv, fliph, resize:WxH, scale:F)"
+                    "unknown transform `{t}` (none, rot90, rot180, rot270, flipv, fliph, resize:WxH, scale:F, crop:X,Y,W,H)"
                 ));
             }
         }
     };
-    out.save(path)
-        .map_err(|e| format!("save image {}: {e}", path.display()))
+    out.save(to)
+        .map_err(|e| format!("save image {}: {e}", to.display()))
 }
 
 fn apply(op: &Op, tmp: &Path) -> Result<(), String> {
@@ -234,7 +259,14 @@ fn apply(op: &Op, tmp: &Path) -> Result<(), String> {
             let p = at(dir);
             std::fs::create_dir_all(&p).map_err(|e| format!("mkdir {}: {e}", p.display()))
         }
-        Op::Image { file, transform } => transform_image(&at(file), transform),
+        Op::Image {
+            file,
+            transform,
+            to,
+        } => {
+            let to = at(to.as_deref().unwrap_or(file));
+            transform_image(&at(file), transform, &to)
+        }
     }
 }
 
@@ -503,21 +535,35 @@ fn bad_input_catalogue() {
         .min(run.len().max(1));
     let next = AtomicUsize::new(0);
     let failures: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+    let defects: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
     let slowest: Mutex<Vec<(f64, String)>> = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(case) = run.get(i) else { break };
-                match run_case(case, &root) {
-                    Ok(secs) => slowest.lock().unwrap().push((secs, case.name.clone())),
-                    Err(report) => failures.lock().unwrap().push((i, report)),
+                match (run_case(case, &root), &case.defect) {
+                    (Ok(secs), None) => slowest.lock().unwrap().push((secs, case.name.clone())),
+                    (Err(report), None) => failures.lock().unwrap().push((i, report)),
+                    (Err(_), Some(d)) => defects
+                        .lock()
+                        .unwrap()
+                        .push((i, format!("{} ({}): {d}", case.name, case.source))),
+                    (Ok(_), Some(d)) => failures.lock().unwrap().push((
+                        i,
+                        format!(
+                            "{} ({}): marked as a known defect (\"{d}\") but passes: remove its `defect` key",
+                            case.name, case.source
+                        ),
+                    )),
                 }
             });
         }
     });
     let mut failures = failures.into_inner().unwrap();
     failures.sort_by_key(|f| f.0);
+    let mut defects = defects.into_inner().unwrap();
+    defects.sort_by_key(|f| f.0);
     let mut slowest = slowest.into_inner().unwrap();
     slowest.sort_by(|a, b| b.0.total_cmp(&a.0));
     if failures.is_empty() {
@@ -541,14 +587,18 @@ fn bad_input_catalogue() {
     let mut err = std::io::stderr();
     let _ = writeln!(
         err,
-        "bad-input catalogue: {} cases, {} files, {} failed{} ({:.1} s on {} threads)",
+        "bad-input catalogue: {} cases, {} files, {} failed, {} known defects{} ({:.1} s on {} threads)",
         run.len(),
         files,
         failures.len(),
+        defects.len(),
         slow_note,
         start.elapsed().as_secs_f64(),
         threads
     );
+    for (_, d) in &defects {
+        let _ = writeln!(err, "  known defect: {d}");
+    }
     for (secs, name) in slowest.iter().take(5) {
         let _ = writeln!(err, "  slowest: {name} {secs:.2} s");
     }

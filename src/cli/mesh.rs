@@ -12,8 +12,14 @@ pub struct Args {
     /// Contour CSV: header `x_mm,y_mm`, one closed polyline in mm (y = 0 at the
     /// glued top, block at y < 0), e.g. the `contour.csv` of `treadwear contour`.
     pub contour: Option<PathBuf>,
-    /// Mesh an unworn rectangular block LENGTHxHEIGHT in mm instead (e.g. 30x11.245).
-    #[arg(long, value_name = "LxH", conflicts_with = "contour")]
+    /// Mesh an unworn rectangular block LENGTHxHEIGHT in mm instead of a
+    /// contour (e.g. 30x11.245; `x` or `X`; each side 0.01..1000 mm).
+    #[arg(
+        long,
+        value_name = "LxH",
+        conflicts_with = "contour",
+        allow_hyphen_values = true
+    )]
     pub block: Option<String>,
     /// Elements along the contact surface and the top (d = l/nx; default:
     /// `[mesh] nx` of --params, else the paper's 25).
@@ -55,14 +61,7 @@ pub fn parse_leading(s: &str) -> std::result::Result<LeadingOption, String> {
 }
 
 fn parse_block(s: &str) -> Result<[f64; 2]> {
-    let bad = || Error::Argument {
-        name: "--block".into(),
-        value: s.into(),
-        reason: "expected LENGTHxHEIGHT in mm, e.g. 30x11.245".into(),
-    };
-    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let l: f64 = a.trim().parse().map_err(|_| bad())?;
-    let h: f64 = b.trim().parse().map_err(|_| bad())?;
+    let (l, h) = super::parse_block(s)?;
     Ok([l, h])
 }
 
@@ -83,6 +82,18 @@ pub fn run(args: &Args) -> Result<()> {
                 name: "--min-scaled-jacobian".into(),
                 value: j.to_string(),
                 reason: "must be in (0, 1]".into(),
+            });
+        }
+    }
+    if let Some(w) = args.extrude {
+        if !(w.is_finite() && w > 0.0 && w <= super::BLOCK_MAX_MM) {
+            return Err(Error::Argument {
+                name: "--extrude".into(),
+                value: super::short(w),
+                reason: format!(
+                    "the extrusion width must be a positive length in mm, at most {} mm",
+                    super::BLOCK_MAX_MM
+                ),
             });
         }
     }

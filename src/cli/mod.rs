@@ -82,6 +82,52 @@ impl ParamsArg {
     }
 }
 
+/// Largest block side `--block` accepts, mm: a tread block is millimetres to
+/// centimetres long, so a larger value is a unit slip (m or µm for mm).
+pub const BLOCK_MAX_MM: f64 = 1000.0;
+/// Smallest block side `--block` accepts, mm.
+pub const BLOCK_MIN_MM: f64 = 0.01;
+
+/// Parse `--block LENGTHxHEIGHT` (mm; `x` or `X`, spaces allowed), the one
+/// parser of `mesh --block` and `simulate --block`: both sides finite and in
+/// [`BLOCK_MIN_MM`]..=[`BLOCK_MAX_MM`].
+pub fn parse_block(s: &str) -> crate::error::Result<(f64, f64)> {
+    let bad = |reason: String| Error::Argument {
+        name: "--block".into(),
+        value: s.into(),
+        reason,
+    };
+    let shape = || bad("expected LENGTHxHEIGHT in mm, e.g. 30x11.245".into());
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(shape)?;
+    let l: f64 = a.trim().parse().map_err(|_| shape())?;
+    let h: f64 = b.trim().parse().map_err(|_| shape())?;
+    for (what, v) in [("length", l), ("height", h)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(bad(format!(
+                "the {what} {} must be a positive length in mm",
+                short(v)
+            )));
+        }
+        if !(BLOCK_MIN_MM..=BLOCK_MAX_MM).contains(&v) {
+            return Err(bad(format!(
+                "the {what} {} mm is outside {BLOCK_MIN_MM}..{BLOCK_MAX_MM} mm (a tread block is millimetres to centimetres long; is the unit mm?)",
+                short(v)
+            )));
+        }
+    }
+    Ok((l, h))
+}
+
+/// A number for a message: as written for ordinary magnitudes, in
+/// exponent form (`1e300`) for very large or small ones.
+pub fn short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 /// Run the CLI; returns the process exit code.
 pub fn main() -> i32 {
     // A closed stdout (`treadwear demo | head -1`) ends the program quietly
@@ -114,7 +160,9 @@ pub fn main() -> i32 {
         fn negatives(c: clap::Command) -> clap::Command {
             c.allow_negative_numbers(true).mut_subcommands(negatives)
         }
-        let matches = negatives(Cli::command()).get_matches();
+        let matches = negatives(Cli::command())
+            .try_get_matches()
+            .unwrap_or_else(|e| exit_parse(e));
         Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
     };
     let result = match &cli.command {
@@ -138,6 +186,37 @@ pub fn main() -> i32 {
             exit_code(&e)
         }
     }
+}
+
+/// Print a command-line parse error and exit (2, or 0 for --help and
+/// --version). A count given as `-1` or `2.5` gets the real reason instead
+/// of the integer parser's "invalid digit found in string".
+fn exit_parse(e: clap::Error) -> ! {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() == ErrorKind::ValueValidation {
+        let text = |k| match e.get(k) {
+            Some(ContextValue::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        let integer = std::error::Error::source(&e)
+            .is_some_and(|s| s.downcast_ref::<std::num::ParseIntError>().is_some());
+        if let (true, Some(arg), Some(value)) = (
+            integer,
+            text(ContextKind::InvalidArg),
+            text(ContextKind::InvalidValue),
+        ) {
+            let reason = if value.trim_start().starts_with('-') {
+                "a count cannot be negative: give a whole number >= 0"
+            } else {
+                "not a whole number: give a count such as 1, 2, 20"
+            };
+            eprintln!(
+                "error: invalid value '{value}' for '{arg}': {reason}\n\nFor more information, try '--help'."
+            );
+            std::process::exit(2);
+        }
+    }
+    e.exit()
 }
 
 /// Exit code of a failure, decided here only: 2 for every problem with the

@@ -13,8 +13,9 @@ pub struct Args {
     /// Block mesh as Abaqus .inp (from `treadwear mesh`).
     #[arg(long, conflicts_with = "block")]
     pub mesh: Option<PathBuf>,
-    /// Rectangular block LxH in mm instead of --mesh (e.g. 30x11.245).
-    #[arg(long)]
+    /// Simulate an unworn rectangular block LENGTHxHEIGHT in mm instead of
+    /// --mesh (e.g. 30x11.245; `x` or `X`; each side 0.01..1000 mm).
+    #[arg(long, value_name = "LxH", allow_hyphen_values = true)]
     pub block: Option<String>,
     /// Elements along the block length (with --block).
     #[arg(long, default_value_t = 25)]
@@ -59,21 +60,9 @@ pub struct Args {
     pub params: super::ParamsArg,
 }
 
-/// Parse `LxH`.
+/// Parse `LxH` (the one parser of `--block`, [`super::parse_block`]).
 pub fn parse_block(s: &str) -> Result<(f64, f64)> {
-    let bad = || Error::Argument {
-        name: "--block".into(),
-        value: s.into(),
-        reason: "expected LENGTHxHEIGHT in mm, e.g. 30x11.245".into(),
-    };
-    let (a, b) = s.split_once('x').ok_or_else(bad)?;
-    let l: f64 = a.trim().parse().map_err(|_| bad())?;
-    let h: f64 = b.trim().parse().map_err(|_| bad())?;
-    if l > 0.0 && h > 0.0 {
-        Ok((l, h))
-    } else {
-        Err(bad())
-    }
+    super::parse_block(s)
 }
 
 /// Parse the friction law option (see [`crate::config::parse_friction`]).
@@ -128,8 +117,36 @@ pub fn load_mesh(
     }
 }
 
+/// Largest `--pressure` accepted, MPa: far above what a rubber tread block
+/// carries (the paper's grid is 0.4..1.6 MPa), so a larger value is a unit
+/// slip (kPa for MPa).
+pub const PRESSURE_MAX_MPA: f64 = 10.0;
+/// Largest `--velocity` accepted, mm/s (100 m/s; the paper's grid ends at
+/// 3000 mm/s), so a larger value is a unit slip.
+pub const VELOCITY_MAX_MM_S: f64 = 1e5;
+
+/// Reject a pressure or velocity beyond the physical range of the test rig.
+fn check_condition(args: &Args) -> Result<()> {
+    for (name, v, max, unit) in [
+        ("--pressure", args.pressure, PRESSURE_MAX_MPA, "MPa"),
+        ("--velocity", args.velocity, VELOCITY_MAX_MM_S, "mm/s"),
+    ] {
+        if v.is_finite() && v > max {
+            return Err(Error::Argument {
+                name: name.into(),
+                value: super::short(v),
+                reason: format!(
+                    "above {max} {unit}, beyond what a tread block on a friction tester sees (the paper's grid: 0.4..1.6 MPa, 10..3000 mm/s); is the unit {unit}?"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Run `treadwear simulate`.
 pub fn run(args: &Args) -> Result<()> {
+    check_condition(args)?;
     let (mesh, mesh_source) = load_mesh(&args.mesh, &args.block, args.nx, args.ny)?;
     let req = SimulateRequest {
         mesh,

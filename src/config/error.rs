@@ -7,8 +7,10 @@ use std::path::PathBuf;
 /// Lines are 1-based; keys are written as dotted paths (`block.length_mm`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
-    /// A CSV table has a problem at a line and column.
-    #[error("{}:{line}: column '{column}': {reason}", file.display())]
+    /// A CSV table has a problem at a line and column. A problem of the
+    /// whole line or file (a row of the wrong length, no header, no rows)
+    /// has the column `*` and names no column in its message.
+    #[error("{}:{line}: {}{reason}", file.display(), column_part(column))]
     Csv {
         file: PathBuf,
         line: usize,
@@ -47,4 +49,13 @@ pub enum ConfigError {
     /// contradicting keys.
     #[error("{}: {reason}", file.display())]
     Invalid { file: PathBuf, reason: String },
+}
+
+/// `column 'NAME': ` for a cell's problem, nothing for a line's (`*`).
+fn column_part(column: &str) -> String {
+    if column.is_empty() || column == "*" {
+        String::new()
+    } else {
+        format!("column '{column}': ")
+    }
 }

@@ -14,6 +14,13 @@ pub enum GeometryError {
     /// Two non-adjacent contour segments cross.
     #[error("contour segments {i} and {j} (0-based, segment k joins points k and k+1) cross at ({x:.4}, {y:.4}) mm: the contour is self-intersecting")]
     SelfIntersecting { i: usize, j: usize, x: f64, y: f64 },
+    /// All points lie on one line: the contour encloses no area.
+    #[error("the contour's {n} points are collinear (all on one line, enclosed area {area_mm2:.3e} mm^2): it is degenerate, not the outline of a block")]
+    Collinear { n: usize, area_mm2: f64 },
+    /// Two non-adjacent segments lie on one line and overlap: the contour
+    /// runs back along itself (a zero-width spike), it does not cross.
+    #[error("contour segments {i} and {j} (0-based, segment k joins points k and k+1) are collinear and overlap at ({x:.4}, {y:.4}) mm: the contour runs back along itself (degenerate)")]
+    CollinearOverlap { i: usize, j: usize, x: f64, y: f64 },
     /// A parameter is out of range.
     #[error("invalid parameter {name} = {value}: {reason}")]
     Param {

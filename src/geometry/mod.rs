@@ -12,4 +12,4 @@ pub use bspline::{
 };
 pub use error::GeometryError;
 pub use seed::{find_corners, seed_edges, Corners, EdgeSeed, SeedParams};
-pub use validate::{segments_cross, MIN_CONTOUR_POINTS};
+pub use validate::{collinear, segments_collinear, segments_cross, MIN_CONTOUR_POINTS};

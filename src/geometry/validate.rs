@@ -82,7 +82,21 @@ impl Contour {
                 min: MIN_CONTOUR_POINTS,
             });
         }
+        if collinear(&d.points) {
+            return Err(GeometryError::Collinear {
+                n: d.points.len(),
+                area_mm2: crate::polygon::signed_area(&d.points).abs(),
+            });
+        }
         if let Some((i, j, at)) = segments_cross(&d.points) {
+            if segments_collinear(&d.points, i, j) {
+                return Err(GeometryError::CollinearOverlap {
+                    i,
+                    j,
+                    x: at[0],
+                    y: at[1],
+                });
+            }
             return Err(GeometryError::SelfIntersecting {
                 i,
                 j,
@@ -92,6 +106,42 @@ impl Contour {
         }
         Ok(())
     }
+}
+
+/// True when every point lies on one straight line (within a relative
+/// 1e-12 of the extent): the polyline encloses no area.
+pub fn collinear(pts: &[[f64; 2]]) -> bool {
+    let Some(&a) = pts.first() else {
+        return true;
+    };
+    let Some(&b) = pts
+        .iter()
+        .max_by(|p, q| dist2(a, **p).total_cmp(&dist2(a, **q)))
+    else {
+        return true;
+    };
+    let ext2 = dist2(a, b);
+    if ext2 == 0.0 {
+        return true;
+    }
+    // |cross| / |ab| is the distance of p from the line ab.
+    pts.iter()
+        .all(|&p| cross(a, b, p).abs() <= 1e-12 * ext2.max(f64::MIN_POSITIVE))
+}
+
+/// True when segments `i` and `j` of the closed polyline (segment k joins
+/// points k and k + 1) lie on one line, so a touch found by
+/// [`segments_cross`] is an overlap, not a crossing.
+pub fn segments_collinear(pts: &[[f64; 2]], i: usize, j: usize) -> bool {
+    let m = pts.len();
+    let (p, q) = (pts[i % m], pts[(i + 1) % m]);
+    let (r, s) = (pts[j % m], pts[(j + 1) % m]);
+    let scale = dist2(p, q).max(dist2(r, s)).max(f64::MIN_POSITIVE);
+    cross(p, q, r).abs() <= 1e-12 * scale && cross(p, q, s).abs() <= 1e-12 * scale
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
 /// Crossing of two non-adjacent segments of a closed polyline (see

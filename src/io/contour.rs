@@ -4,7 +4,7 @@
 
 use super::CsvTable;
 use crate::error::{Error, Result};
-use crate::geometry::{segments_cross, Contour, MIN_CONTOUR_POINTS};
+use crate::geometry::{collinear, segments_collinear, segments_cross, Contour, MIN_CONTOUR_POINTS};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -42,14 +42,32 @@ pub fn parse_contour_csv(text: &str, file: &Path) -> Result<Contour> {
             ),
         ));
     }
+    if collinear(&pts) {
+        return Err(Error::csv(
+            file,
+            lines[0],
+            "*",
+            format!(
+                "the contour's {} distinct points (lines {} to {}) are collinear, all on one line: it is degenerate, it encloses no area",
+                pts.len(),
+                lines[0],
+                lines[lines.len() - 1]
+            ),
+        ));
+    }
     if let Some((i, j, at)) = segments_cross(&pts) {
         let m = pts.len();
+        let what = if segments_collinear(&pts, i, j) {
+            "the contour runs back along itself (degenerate: collinear segments that overlap)"
+        } else {
+            "the contour crosses itself"
+        };
         return Err(Error::csv(
             file,
             lines[i],
             "*",
             format!(
-                "the contour crosses itself at ({:.4}, {:.4}) mm: the segment from line {} to line {} crosses the segment from line {} to line {}",
+                "{what} at ({:.4}, {:.4}) mm: the segment from line {} to line {} meets the segment from line {} to line {}",
                 at[0],
                 at[1],
                 lines[i],
