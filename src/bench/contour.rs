@@ -35,12 +35,12 @@ use std::time::Instant;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Read cases from this folder (sub-folders with before.png, after.png and
-    /// truth.json, as `treadwear samples` writes them) instead of generating
-    /// `synth::bench_cases()` in memory.
+    /// truth.json, as `treadwear samples --bench-cases` writes them) instead
+    /// of generating the benchmark's cases in memory.
     #[arg(long)]
     pub cases: Option<PathBuf>,
-    /// Generated cases: `standard` (synth::bench_cases), `holdout`
-    /// (synth::holdout_cases: another camera set-up and rendering) or `all`.
+    /// Generated cases: `standard` (the benchmark's cases), `holdout`
+    /// (another camera set-up and rendering) or `all`.
     #[arg(long, default_value = "standard")]
     pub set: CaseSet,
 }

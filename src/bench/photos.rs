@@ -33,11 +33,12 @@ use std::time::Instant;
 /// Arguments of `treadwear bench photos`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Only cases whose name contains this text.
+    /// Only the cases whose name contains this text (a filter, not a list:
+    /// `--case jpeg` runs every JPEG case).
     #[arg(long)]
     pub case: Option<String>,
-    /// Generated cases: `standard` (synth::bench_cases), `holdout`
-    /// (synth::holdout_cases: another camera set-up and rendering) or `all`.
+    /// Generated cases: `standard` (the benchmark's cases), `holdout`
+    /// (another camera set-up and rendering) or `all`.
     #[arg(long, default_value = "standard")]
     pub set: crate::synth::CaseSet,
     /// Lens model of the alignment: `radial` (default) or `none`.

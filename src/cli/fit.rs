@@ -14,10 +14,19 @@ use std::path::PathBuf;
 #[derive(Debug, clap::Subcommand)]
 pub enum What {
     /// Yeoh C10, C20, C30 from homogeneous tests (Eq. 20-32).
+    #[command(
+        after_help = "Example:\n  treadwear fit yeoh homogeneous.csv --modes uniaxial,pure_shear --out out/fit\n\nhomogeneous.csv:\n  mode,stretch,nominal_stress_mpa\n  uniaxial,1.5,0.40\n  pure_shear,1.3,0.35"
+    )]
     Yeoh(YeohArgs),
     /// Prony series from a storage/loss master curve (Eq. 33-39).
+    #[command(
+        after_help = "Example:\n  treadwear fit prony master.csv --material samples/lab-a/material.toml --out out/fit\n  treadwear fit prony master.csv --c10 0.58 --branches 10\n\nmaster.csv:\n  frequency_hz,storage_mpa,loss_mpa\n  0.001,2.71,0.16"
+    )]
     Prony(PronyArgs),
     /// Wear law k_w, a_w from a campaign's wear.csv (Eq. 59-62, Table 3).
+    #[command(
+        after_help = "Example:\n  treadwear fit wear samples/lab-a\n  treadwear fit wear samples/lab-a --law power --error rel --out out/wear-law"
+    )]
     Wear(WearArgs),
 }
 
@@ -55,8 +64,8 @@ pub struct PronyArgs {
     /// material.toml to take C10 and ν from (its [maxwell] is replaced in the output).
     #[arg(long)]
     pub material: Option<PathBuf>,
-    /// Storage weight w' (the loss weight is 1 - w').
-    #[arg(long, default_value_t = 1.0 / 3.0)]
+    /// Storage weight w' in [0, 1] (the loss weight is 1 - w'; default 1/3).
+    #[arg(long, default_value_t = 1.0 / 3.0, hide_default_value = true)]
     pub w_storage: f64,
     /// Skip the joint refinement: the paper's scheme only.
     #[arg(long)]
@@ -223,10 +232,10 @@ fn run_prony(a: &PronyArgs) -> Result<()> {
     let (c10, poisson) = match (&material, a.c10) {
         (Some(m), None) => (m.yeoh.c10, m.yeoh.poisson),
         (None, Some(c)) => (c, a.poisson),
-        (Some(_), Some(_)) => {
+        (Some(_), Some(c)) => {
             return Err(Error::Argument {
                 name: "--c10".into(),
-                value: format!("{:?}", a.c10),
+                value: c.to_string(),
                 reason: "give either --c10 or --material, not both".into(),
             })
         }
@@ -251,6 +260,13 @@ fn run_prony(a: &PronyArgs) -> Result<()> {
             name: "--w-storage".into(),
             value: a.w_storage.to_string(),
             reason: "must lie in [0, 1]".into(),
+        });
+    }
+    if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
+        return Err(Error::Argument {
+            name: "--poisson".into(),
+            value: poisson.to_string(),
+            reason: "must lie in (-1, 0.5), as in material.toml (0.5 is incompressible: no bulk modulus)".into(),
         });
     }
     if a.branches == 0 {

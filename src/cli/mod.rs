@@ -28,28 +28,60 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the whole chain on the bundled sample and write out/demo.
+    #[command(
+        after_help = "Example:\n  treadwear demo\n  treadwear demo --test p1.2-v100 --runs 2 --out out/quick"
+    )]
     Demo(demo::Args),
     /// The main job on a campaign: photos -> mesh -> wear test -> experiment vs simulation -> report.
+    #[command(
+        after_help = "Example:\n  treadwear run samples/lab-a --out out/run\n  treadwear run samples/lab-a --test p0.8-v10 --runs 5 --nx 16 --ny 4 --out out/quick"
+    )]
     Run(run::Args),
     /// Generate synthetic photos and lab data with known ground truth.
+    #[command(
+        after_help = "Example:\n  treadwear samples --out out/lab-a\n  treadwear samples --bench-cases --cases clean-40,jpeg-40 --out out/cases"
+    )]
     Samples(samples::Args),
     /// Side photo of a block -> its contour in mm.
+    #[command(
+        after_help = "Example:\n  treadwear contour samples/lab-a/tests/p1.2-v100/before.png --length-mm 30 --out out/contour"
+    )]
     Contour(contour::Args),
     /// Align a before/after photo pair (ORB + RANSAC).
+    #[command(
+        after_help = "Example:\n  treadwear align samples/lab-a/tests/p1.2-v100/before.png samples/lab-a/tests/p1.2-v100/after.png --out out/align"
+    )]
     Align(photos::AlignArgs),
     /// A test folder's photo pair -> aligned contours, wear profile and mass loss.
+    #[command(
+        after_help = "Example:\n  treadwear photos samples/lab-a/tests/p1.2-v100 --out out/photos"
+    )]
     Photos(photos::Args),
     /// Contour -> structured quad (or hex) mesh, exported for ParaView/Abaqus/Gmsh.
+    #[command(
+        after_help = "Example:\n  treadwear mesh out/contour/contour.csv --out out/mesh\n  treadwear mesh --block 30x11.245 --nx 32 --ny 8 --extrude 20 --out out/block"
+    )]
     Mesh(mesh::Args),
     /// Parameter identification (Yeoh, Prony series).
+    #[command(
+        after_help = "Example:\n  treadwear fit wear samples/lab-a\n  treadwear fit prony master.csv --material samples/lab-a/material.toml"
+    )]
     Fit(Choice<fit::What>),
     /// Finite element simulation of the five test steps.
+    #[command(
+        after_help = "Example:\n  treadwear simulate --block 30x11.245 --campaign samples/lab-a --pressure 1.2 --velocity 100 --out out/simulate\n  treadwear simulate --mesh out/mesh/mesh.inp --mu 0.9 --pressure 0.8 --velocity 10 --steps contact,loading --out out/sim2"
+    )]
     Simulate(simulate::Args),
     /// The multi-run wear test of one test folder (re-meshing or adaptive meshing).
+    #[command(
+        after_help = "Example:\n  treadwear mesh --block 30x11.245 --nx 32 --ny 8 --out out/mesh\n  treadwear wear --mesh out/mesh/mesh.inp --campaign samples/lab-a --test p1.2-v100 --runs 2 --out out/wear"
+    )]
     Wear(wear::Args),
     /// Close the loop on a campaign: residual -> effect the law lacks -> extended law, error before and after.
+    #[command(after_help = "Example:\n  treadwear loop samples/lab-a --out out/loop")]
     Loop(loop_cmd::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
+    #[command(after_help = "Example:\n  treadwear bench mesh\n  treadwear bench loop --seeds 20")]
     Bench(Choice<bench::What>),
 }
 
@@ -66,8 +98,8 @@ pub struct Choice<W: Subcommand> {
 pub struct ParamsArg {
     /// Stage parameters file (TOML) with optional tables [photo], [mesh],
     /// [solver] and [wear], every key optional; unknown tables and keys are
-    /// errors. Command-line flags override the file. The keys are listed in
-    /// the documentation of `treadwear::config::StageParams`.
+    /// errors. Command-line flags override the file. samples/params.toml
+    /// lists every key with its default and range.
     #[arg(long = "params", value_name = "FILE.toml")]
     pub file: Option<std::path::PathBuf>,
 }

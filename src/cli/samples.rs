@@ -30,14 +30,15 @@ pub struct Args {
     /// Write the benchmark cases as test folders OUT/<case>/ instead of a campaign.
     #[arg(long)]
     pub bench_cases: bool,
-    /// With --bench-cases: only these cases (comma-separated names, of
-    /// either set).
-    #[arg(long, value_delimiter = ',')]
+    /// With --bench-cases: only these cases, a comma-separated list of case
+    /// names of either set (`--cases` is always a list of case names; an
+    /// unknown name is an error that lists the known ones).
+    #[arg(long, value_delimiter = ',', requires = "bench_cases")]
     pub cases: Vec<String>,
-    /// With --bench-cases: which cases, `standard` (synth::bench_cases),
-    /// `holdout` (synth::holdout_cases: another camera set-up and
-    /// rendering) or `all`.
-    #[arg(long, default_value = "standard")]
+    /// With --bench-cases: which generated cases, `standard` (the
+    /// benchmark's cases), `holdout` (another camera set-up and rendering)
+    /// or `all`.
+    #[arg(long, default_value = "standard", requires = "bench_cases")]
     pub set: CaseSet,
 }
 
@@ -49,10 +50,16 @@ pub enum Sub {
     /// the declared law on the 32 x 8 mesh of the before contour, as
     /// `treadwear run` meshes it), written as a campaign folder that
     /// `treadwear run` reads.
+    #[command(
+        after_help = "Example:\n  treadwear samples experiment --test p1.2-v100 --runs 2 --out out/experiment\n  treadwear run out/experiment --out out/experiment-run"
+    )]
     Experiment(ExperimentArgs),
     /// Campaign-level data (friction.csv, wear.csv, campaign.toml,
     /// material.toml; no tests) with one hidden effect on the wear rate,
     /// written only to OUT/truth.json (docs/samples.md).
+    #[command(
+        after_help = "Example:\n  treadwear samples effect --kind recorded-covariate --seed 3 --out out/effect\n  treadwear loop out/effect"
+    )]
     Effect(EffectArgs),
 }
 

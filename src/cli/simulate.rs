@@ -17,10 +17,10 @@ pub struct Args {
     /// --mesh (e.g. 30x11.245; `x` or `X`; each side 0.01..1000 mm).
     #[arg(long, value_name = "LxH", allow_hyphen_values = true)]
     pub block: Option<String>,
-    /// Elements along the block length (with --block).
+    /// Elements along the block length (with --block; the paper's 25).
     #[arg(long, default_value_t = 25)]
     pub nx: usize,
-    /// Elements over the block height (with --block).
+    /// Elements over the block height (with --block; the paper's 9).
     #[arg(long, default_value_t = 9)]
     pub ny: usize,
     /// Campaign folder (campaign.toml, friction.csv, ...).
@@ -38,7 +38,9 @@ pub struct Args {
     /// Sand-paper friction coefficient (overrides friction.csv).
     #[arg(long)]
     pub mu: Option<f64>,
-    /// Steps to run, comma-separated (stops after the last one listed).
+    /// Steps to run, comma-separated, of the five of Table 4 in order:
+    /// contact, loading, ramping, sliding-on-aluminum, sliding-on-sandpaper
+    /// (the run stops after the last one listed; default: all five).
     #[arg(long, value_delimiter = ',')]
     pub steps: Option<Vec<String>>,
     /// Friction regularisation: bilinear:G_CRIT_MM (Eq. 45) or tanh:EPS_MM_S
