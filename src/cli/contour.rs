@@ -18,7 +18,8 @@ pub enum MethodArg {
 pub struct Args {
     /// Side photo of the block (PNG or JPEG).
     pub photo: PathBuf,
-    /// Measured block length in mm (maps the two horizontally extreme contour points).
+    /// Measured block length in mm, at most 1000 (maps the two horizontally
+    /// extreme contour points).
     #[arg(long, allow_hyphen_values = true)]
     pub length_mm: f64,
     /// Row (px) of the block's top (glued) surface; detected if left out.
@@ -74,6 +75,23 @@ pub fn run(args: &Args) -> Result<()> {
                 reason: "must be a row in px".into(),
             });
         }
+        if t < 0.0 {
+            return Err(Error::Argument {
+                name: "--top-y".into(),
+                value: t.to_string(),
+                reason: "must be a row in px, >= 0 (row 0 is the photo's top edge)".into(),
+            });
+        }
+    }
+    if args.length_mm.is_finite() && args.length_mm > super::BLOCK_MAX_MM {
+        return Err(Error::Argument {
+            name: "--length-mm".into(),
+            value: super::short(args.length_mm),
+            reason: format!(
+                "above {} mm: a tread block is millimetres to centimetres long; is the unit mm?",
+                super::BLOCK_MAX_MM
+            ),
+        });
     }
     let dir =
         crate::pipeline::contour::run_contour(&args.photo, args.length_mm, &params, &args.out)?;
