@@ -28,28 +28,60 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the whole chain on the bundled sample and write out/demo.
+    #[command(
+        after_help = "Example:\n  treadwear demo\n  treadwear demo --test p1.2-v100 --runs 2 --out out/quick"
+    )]
     Demo(demo::Args),
     /// The main job on a campaign: photos -> mesh -> wear test -> experiment vs simulation -> report.
+    #[command(
+        after_help = "Example:\n  treadwear run samples/lab-a --out out/run\n  treadwear run samples/lab-a --test p0.8-v10 --runs 5 --nx 16 --ny 4 --out out/quick"
+    )]
     Run(run::Args),
     /// Generate synthetic photos and lab data with known ground truth.
+    #[command(
+        after_help = "Example:\n  treadwear samples --out out/lab-a\n  treadwear samples --bench-cases --cases clean-40,jpeg-40 --out out/cases"
+    )]
     Samples(samples::Args),
     /// Side photo of a block -> its contour in mm.
+    #[command(
+        after_help = "Example:\n  treadwear contour samples/lab-a/tests/p1.2-v100/before.png --length-mm 30 --out out/contour"
+    )]
     Contour(contour::Args),
     /// Align a before/after photo pair (ORB + RANSAC).
+    #[command(
+        after_help = "Example:\n  treadwear align samples/lab-a/tests/p1.2-v100/before.png samples/lab-a/tests/p1.2-v100/after.png --out out/align"
+    )]
     Align(photos::AlignArgs),
     /// A test folder's photo pair -> aligned contours, wear profile and mass loss.
+    #[command(
+        after_help = "Example:\n  treadwear photos samples/lab-a/tests/p1.2-v100 --out out/photos"
+    )]
     Photos(photos::Args),
     /// Contour -> structured quad (or hex) mesh, exported for ParaView/Abaqus/Gmsh.
+    #[command(
+        after_help = "Example:\n  treadwear mesh out/contour/contour.csv --out out/mesh\n  treadwear mesh --block 30x11.245 --nx 32 --ny 8 --extrude 20 --out out/block"
+    )]
     Mesh(mesh::Args),
     /// Parameter identification (Yeoh, Prony series).
+    #[command(
+        after_help = "Example:\n  treadwear fit wear samples/lab-a\n  treadwear fit prony master.csv --material samples/lab-a/material.toml"
+    )]
     Fit(Choice<fit::What>),
     /// Finite element simulation of the five test steps.
+    #[command(
+        after_help = "Example:\n  treadwear simulate --block 30x11.245 --campaign samples/lab-a --pressure 1.2 --velocity 100 --out out/simulate\n  treadwear simulate --mesh out/mesh/mesh.inp --mu 0.9 --pressure 0.8 --velocity 10 --steps contact,loading --out out/sim2"
+    )]
     Simulate(simulate::Args),
     /// The multi-run wear test of one test folder (re-meshing or adaptive meshing).
+    #[command(
+        after_help = "Example:\n  treadwear mesh --block 30x11.245 --nx 32 --ny 8 --out out/mesh\n  treadwear wear --mesh out/mesh/mesh.inp --campaign samples/lab-a --test p1.2-v100 --runs 2 --out out/wear"
+    )]
     Wear(wear::Args),
     /// Close the loop on a campaign: residual -> effect the law lacks -> extended law, error before and after.
+    #[command(after_help = "Example:\n  treadwear loop samples/lab-a --out out/loop")]
     Loop(loop_cmd::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
+    #[command(after_help = "Example:\n  treadwear bench mesh\n  treadwear bench loop --seeds 20")]
     Bench(Choice<bench::What>),
 }
 
@@ -66,8 +98,8 @@ pub struct Choice<W: Subcommand> {
 pub struct ParamsArg {
     /// Stage parameters file (TOML) with optional tables [photo], [mesh],
     /// [solver] and [wear], every key optional; unknown tables and keys are
-    /// errors. Command-line flags override the file. The keys are listed in
-    /// the documentation of `treadwear::config::StageParams`.
+    /// errors. Command-line flags override the file. samples/params.toml
+    /// lists every key with its default and range.
     #[arg(long = "params", value_name = "FILE.toml")]
     pub file: Option<std::path::PathBuf>,
 }
@@ -79,6 +111,52 @@ impl ParamsArg {
             Some(p) => crate::config::StageParams::read(p),
             None => Ok(Default::default()),
         }
+    }
+}
+
+/// Largest block side `--block` accepts, mm: a tread block is millimetres to
+/// centimetres long, so a larger value is a unit slip (m or µm for mm).
+pub const BLOCK_MAX_MM: f64 = 1000.0;
+/// Smallest block side `--block` accepts, mm.
+pub const BLOCK_MIN_MM: f64 = 0.01;
+
+/// Parse `--block LENGTHxHEIGHT` (mm; `x` or `X`, spaces allowed), the one
+/// parser of `mesh --block` and `simulate --block`: both sides finite and in
+/// [`BLOCK_MIN_MM`]..=[`BLOCK_MAX_MM`].
+pub fn parse_block(s: &str) -> crate::error::Result<(f64, f64)> {
+    let bad = |reason: String| Error::Argument {
+        name: "--block".into(),
+        value: s.into(),
+        reason,
+    };
+    let shape = || bad("expected LENGTHxHEIGHT in mm, e.g. 30x11.245".into());
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(shape)?;
+    let l: f64 = a.trim().parse().map_err(|_| shape())?;
+    let h: f64 = b.trim().parse().map_err(|_| shape())?;
+    for (what, v) in [("length", l), ("height", h)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(bad(format!(
+                "the {what} {} must be a positive length in mm",
+                short(v)
+            )));
+        }
+        if !(BLOCK_MIN_MM..=BLOCK_MAX_MM).contains(&v) {
+            return Err(bad(format!(
+                "the {what} {} mm is outside {BLOCK_MIN_MM}..{BLOCK_MAX_MM} mm (a tread block is millimetres to centimetres long; is the unit mm?)",
+                short(v)
+            )));
+        }
+    }
+    Ok((l, h))
+}
+
+/// A number for a message: as written for ordinary magnitudes, in
+/// exponent form (`1e300`) for very large or small ones.
+pub fn short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
@@ -114,7 +192,9 @@ pub fn main() -> i32 {
         fn negatives(c: clap::Command) -> clap::Command {
             c.allow_negative_numbers(true).mut_subcommands(negatives)
         }
-        let matches = negatives(Cli::command()).get_matches();
+        let matches = negatives(Cli::command())
+            .try_get_matches()
+            .unwrap_or_else(|e| exit_parse(e));
         Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
     };
     let result = match &cli.command {
@@ -138,6 +218,37 @@ pub fn main() -> i32 {
             exit_code(&e)
         }
     }
+}
+
+/// Print a command-line parse error and exit (2, or 0 for --help and
+/// --version). A count given as `-1` or `2.5` gets the real reason instead
+/// of the integer parser's "invalid digit found in string".
+fn exit_parse(e: clap::Error) -> ! {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() == ErrorKind::ValueValidation {
+        let text = |k| match e.get(k) {
+            Some(ContextValue::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        let integer = std::error::Error::source(&e)
+            .is_some_and(|s| s.downcast_ref::<std::num::ParseIntError>().is_some());
+        if let (true, Some(arg), Some(value)) = (
+            integer,
+            text(ContextKind::InvalidArg),
+            text(ContextKind::InvalidValue),
+        ) {
+            let reason = if value.trim_start().starts_with('-') {
+                "a count cannot be negative: give a whole number >= 0"
+            } else {
+                "not a whole number: give a count such as 1, 2, 20"
+            };
+            eprintln!(
+                "error: invalid value '{value}' for '{arg}': {reason}\n\nFor more information, try '--help'."
+            );
+            std::process::exit(2);
+        }
+    }
+    e.exit()
 }
 
 /// Exit code of a failure, decided here only: 2 for every problem with the
