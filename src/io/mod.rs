@@ -10,7 +10,9 @@ mod outdir;
 pub use contour::{parse_contour_csv, read_contour_csv, write_contour_csv};
 pub use csv::{read_csv, CsvTable};
 pub use image::{png_bytes, read_photo};
-pub use outdir::{check_target, remove_all_staging, OutDir};
+pub use outdir::{
+    check_target, final_path, remove_all_staging, write_error, write_file, OutDir, MARKER,
+};
 
 use crate::error::{Error, Result};
 use std::path::Path;
