@@ -32,6 +32,7 @@ mod invert;
 mod marching_squares;
 mod measure;
 mod paper;
+pub mod plausible;
 mod region;
 mod robust;
 mod scale;

@@ -20,6 +20,9 @@ pub fn contour_of_photo_file(
 ) -> Result<ContourRun> {
     check_length(photo, length_mm)?;
     let img = read_photo(photo)?;
+    if let Some(t) = params.top_y_px {
+        check_top_y(photo, t, img.height())?;
+    }
     let ctx = photo.display().to_string();
     let (mut t, mut walls) = (std::time::Instant::now(), Vec::new());
     let mut output = contour_from_photo_steps(&img, params, &mut |name| {
@@ -29,6 +32,8 @@ pub fn contour_of_photo_file(
     .map_err(|e| Error::context(ctx.clone(), e))?;
     output.stage_wall_s = walls;
     let scaled = contour_in_mm(&output, length_mm).map_err(|e| Error::context(ctx.clone(), e))?;
+    crate::photo::plausible::check_block(&scaled.contour, scaled.px_per_mm)
+        .map_err(|reason| Error::stage(&ctx, reason))?;
     Ok(ContourRun {
         output,
         scaled,
@@ -37,12 +42,21 @@ pub fn contour_of_photo_file(
 }
 
 fn check_length(photo: &Path, length_mm: f64) -> Result<()> {
-    if !(length_mm.is_finite() && length_mm > 0.0) {
+    crate::photo::plausible::check_length(length_mm).map_err(|reason| Error::Argument {
+        name: "--length-mm".into(),
+        value: length_mm.to_string(),
+        reason: format!("the measured block length of {}: {reason}", photo.display()),
+    })
+}
+
+/// A given top row must lie inside the photo (rows `0..height`).
+fn check_top_y(photo: &Path, top_y: f64, height: u32) -> Result<()> {
+    if !(top_y.is_finite() && top_y >= 0.0 && top_y < height as f64) {
         return Err(Error::Argument {
-            name: "--length-mm".into(),
-            value: length_mm.to_string(),
+            name: "--top-y".into(),
+            value: top_y.to_string(),
             reason: format!(
-                "the measured block length of {} must be a positive number of mm",
+                "the top row must lie inside {} (rows 0..{height}); give the row of the glued top in px, or leave --top-y out to detect it",
                 photo.display()
             ),
         });
@@ -98,11 +112,10 @@ pub fn run_contour(
     dir.write("contour.csv", contour_csv(&run))?;
     dir.write_json("contour.json", &contour_json(&run, photo, length_mm))?;
     for (i, (name, img)) in run.output.stages.iter().enumerate() {
-        let p = dir.path(&format!("stage_{}_{}.png", i + 1, name))?;
-        img.save(&p).map_err(|e| Error::Image {
-            file: p.clone(),
-            reason: e.to_string(),
-        })?;
+        dir.write(
+            &format!("stage_{}_{}.png", i + 1, name),
+            crate::io::png_bytes(img, false)?,
+        )?;
     }
     dir.commit()
 }

@@ -119,6 +119,11 @@ pub fn align_pair(
 /// the before photo, both scaled with the before photo's scale and origin,
 /// and the wear between them.
 pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Result<PairResult> {
+    crate::photo::plausible::check_length(p.length_mm).map_err(|reason| Error::Argument {
+        name: "block_length_mm".into(),
+        value: p.length_mm.to_string(),
+        reason,
+    })?;
     let t0 = Instant::now();
     let cb = contour_from_photo(before, &p.contour_before)
         .map_err(|e| Error::context("before photo", e))?;
@@ -132,6 +137,13 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
     let (al, gray, align_s, align_cpu_s) = align_pair(before, after, &ex, &p.align)?;
     let t1 = Instant::now();
     let pair = align::pair_in_mm(&al, &cb, &ca, p.length_mm)?;
+    for (name, c) in [
+        ("before photo", &pair.before_mm),
+        ("after photo", &pair.after_mm),
+    ] {
+        crate::photo::plausible::check_block(c, pair.scale.px_per_mm)
+            .map_err(|reason| Error::stage(name, reason))?;
+    }
     let wear = photo_wear(&pair.before_mm, &pair.after_mm, &p.wear)?;
     let same = same_block(&pair.before_mm, &pair.after_mm);
     if std::env::var_os("TREADWEAR_DEBUG_SAME").is_some() {
@@ -188,6 +200,9 @@ pub struct TestInputs {
     pub seed_px: Option<[f64; 2]>,
     /// Final weighed cumulative mass loss from `mass.csv`, mg.
     pub weighed_mass_loss_mg: Option<f64>,
+    /// `[block] length_mm` and `height_mm` of `campaign.toml`, if given.
+    pub campaign_length_mm: Option<f64>,
+    pub campaign_height_mm: Option<f64>,
     /// Where a value came from when it was not in the folder.
     pub notes: Vec<String>,
 }
@@ -208,6 +223,11 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
     };
     let has_block = block.is_some();
     let block = block.unwrap_or_default();
+    let campaign_height_mm = match camp_dir.filter(|d| d.join("campaign.toml").is_file()) {
+        Some(d) => campaign_block_height(&d.join("campaign.toml"))?,
+        None => None,
+    };
+    let campaign_length_mm = block.length_mm;
     let mut pick = |key: &str, v: Option<f64>, default: f64| -> f64 {
         v.unwrap_or_else(|| {
             if has_block {
@@ -247,8 +267,56 @@ pub fn read_test_folder(dir: &Path) -> Result<TestInputs> {
         top_y_px: t.photo.top_y_px,
         seed_px: t.photo.seed_px,
         weighed_mass_loss_mg: t.mass.as_ref().and_then(|m| m.final_mass_loss_mg()),
+        campaign_length_mm,
+        campaign_height_mm,
         notes,
     })
+}
+
+/// `[block] height_mm` of a `campaign.toml` (already validated by
+/// [`CampaignFile::read_block`]), if given.
+fn campaign_block_height(file: &Path) -> Result<Option<f64>> {
+    let text = crate::io::read_text(file)?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| Error::config(file, e.to_string()))?;
+    Ok(table
+        .get("block")
+        .and_then(|b| b.get("height_mm"))
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .filter(|h| h.is_finite() && *h > 0.0))
+}
+
+/// Largest relative difference between `test.toml`'s `[photo]
+/// block_length_mm` (which scales the photos) and `campaign.toml`'s
+/// `[block] length_mm` before a warning: a block is measured to 0.1 mm of
+/// its 30 mm (0.3 %); 2 % is 0.6 mm, more than any measuring error, so one
+/// of the two values is wrong. The photo's value is used.
+pub const LENGTH_MISMATCH_WARN: f64 = 0.02;
+
+/// Checks of a measured pair against the campaign's block: an error when
+/// the before block's height is off ([`crate::photo::plausible::check_height`]),
+/// warnings (returned) where the result is still usable.
+fn campaign_checks(t: &TestInputs, r: &PairResult) -> Result<Vec<String>> {
+    let mut warnings = Vec::new();
+    if let Some(h) = t.campaign_height_mm {
+        let b = r.before_mm.bbox();
+        crate::photo::plausible::check_height(b[3] - b[1], h)
+            .map_err(|reason| Error::stage(t.before.display().to_string(), reason))?;
+    }
+    if let Some(l) = t.campaign_length_mm {
+        let dev = (t.length_mm - l) / l;
+        if dev.abs() > LENGTH_MISMATCH_WARN {
+            warnings.push(format!(
+                "test.toml [photo] block_length_mm = {} differs from campaign.toml [block] length_mm = {l} by {:+.1} % \
+                 (warning above {:.0} %): the photos are scaled with {} mm; correct the wrong one",
+                t.length_mm,
+                100.0 * dev,
+                100.0 * LENGTH_MISMATCH_WARN,
+                t.length_mm
+            ));
+        }
+    }
+    Ok(warnings)
 }
 
 /// JSON of an alignment (`photos.json` key `alignment`, `alignment.json`).
@@ -398,6 +466,9 @@ pub struct PhotosJson {
     pub photo_vs_weighed_percent: Option<f64>,
     pub timing: PairTiming,
     pub notes: Vec<String>,
+    /// Plausibility warnings: the result is usable, but a value looks wrong
+    /// (also printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 /// Settings of the commands.
@@ -454,6 +525,10 @@ pub fn photos_command(
             e,
         )
     })?;
+    let warnings = campaign_checks(&t, &r)?;
+    for w in &warnings {
+        eprintln!("warning: {}: {w}", t.dir.display());
+    }
     let mut notes = t.notes.clone();
     let w = &r.wear;
     if w.area_mm2 <= 0.0 || w.added_area_mm2 > 0.05 * w.area_mm2.abs() {
@@ -508,6 +583,7 @@ pub fn photos_command(
             .map(|w| 100.0 * (r.wear.mass_loss_mg - w) / w),
         timing: r.timing,
         notes,
+        warnings,
     };
     o.write_json("photos.json", &json)?;
     o.commit()?;
@@ -539,7 +615,12 @@ pub fn align_command(
             )),
         }
     }
-    let (al, gray, wall, _) = align_pair(&before, &after, &ex, &params.align)?;
+    let (al, gray, wall, _) = align_pair(&before, &after, &ex, &params.align).map_err(|e| {
+        Error::context(
+            format!("{} and {}", before_path.display(), after_path.display()),
+            e,
+        )
+    })?;
     let o = OutDir::new(out)?;
     let warped =
         align::warp::warp_rgb_pair(&after, &al.pair_map(), before.width(), before.height());

@@ -64,6 +64,21 @@ const MAX_ANISOTROPY: f64 = 1.5;
 /// Smallest spread (standard deviation) of the inlier positions as a
 /// fraction of the photo's diagonal: below it the support is clustered.
 const MIN_SUPPORT_SPREAD_FRAC: f64 = 0.03;
+/// Largest change of scale between the two photos of a pair, |s - 1|.
+/// Both photos come from one camera on a fixed stand: a refocus or a
+/// remounted camera changes the scale by a few per cent (the bundled and
+/// generated pairs: 0.98-1.02). Beyond 10 % the after photo was taken at
+/// another zoom or distance or was resampled (an after photo at 2x gave
+/// scale 1.99 against the true 2.02 and a 5.6 px residual), and its contour
+/// is no longer measured like the before contour.
+pub const MAX_PAIR_SCALE_CHANGE: f64 = 0.10;
+/// Largest RMS residual of the final fit, full-resolution px, when the
+/// correspondences are refined to sub-pixel accuracy (the default). The
+/// expected noise of one camera's pair is 0.02-0.1 px (bundled pairs
+/// 0.025-0.029 px, generated ones up to about 0.1 px with JPEG and noise);
+/// 1 px is ten times that and 0.04 mm at 25 px/mm: beyond it the mapped
+/// after contour is off by more than the wear being measured.
+pub const MAX_RESIDUAL_PX: f64 = 1.0;
 /// Radius of the keypoint circles of the debug image, px.
 const KEYPOINT_CIRCLE_PX: i32 = 3;
 /// Radius of the matched-keypoint circles of the debug image, px.
@@ -297,6 +312,8 @@ pub enum AlignError {
     },
     #[error("degenerate transform from {inliers} inliers ({reason}): the photos likely show different scenes or the matched points are clustered")]
     Degenerate { inliers: usize, reason: String },
+    #[error("implausible alignment from {inliers} inliers: {reason}")]
+    Implausible { inliers: usize, reason: String },
     #[error("photo of {width}x{height} px is too small to align")]
     TooSmall { width: u32, height: u32 },
     #[error("backend '{0}' is not available in this build (enable the cargo feature 'opencv')")]
@@ -341,13 +358,45 @@ pub fn align_steps(
             });
         }
     }
-    match params.backend {
+    let al = match params.backend {
         Backend::Native => align_native(before, after, exclude, params, on_step),
         #[cfg(feature = "opencv")]
         Backend::OpenCv => opencv::align_opencv(before, after, exclude, params),
         #[cfg(not(feature = "opencv"))]
         Backend::OpenCv => Err(AlignError::Unavailable("opencv")),
+    }?;
+    check_plausible(&al, params.refine.enabled)?;
+    Ok(al)
+}
+
+/// The plausibility of a found alignment ([`MAX_PAIR_SCALE_CHANGE`],
+/// [`MAX_RESIDUAL_PX`] when the correspondences were to be refined).
+pub fn check_plausible(al: &Alignment, refined: bool) -> Result<(), AlignError> {
+    let s = al.before_to_after.scale();
+    let change = (s - 1.0).abs();
+    if change.is_nan() || change > MAX_PAIR_SCALE_CHANGE {
+        return Err(AlignError::Implausible {
+            inliers: al.inliers,
+            reason: format!(
+                "the after photo is at scale {s:.4} of the before photo (limit 1 +- {MAX_PAIR_SCALE_CHANGE}): \
+                 the two photos of a pair come from one fixed camera; take both with the same camera, \
+                 distance and zoom, and do not resize either"
+            ),
+        });
     }
+    if refined && (al.residual_px.is_nan() || al.residual_px > MAX_RESIDUAL_PX) {
+        return Err(AlignError::Implausible {
+            inliers: al.inliers,
+            reason: format!(
+                "the residual of the fit is {:.3} px RMS (limit {MAX_RESIDUAL_PX} px; a pair of one camera \
+                 aligns to 0.02-0.1 px, {} of the correspondences were refined): the photos do not map \
+                 onto each other by one similarity; check that both show the same scene from the same \
+                 camera, unmoved and not resampled",
+                al.residual_px, al.refined
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Check the estimated transform and the spread of its support.
@@ -701,6 +750,43 @@ pub fn match_image(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn found(scale: f64, residual_px: f64) -> Alignment {
+        Alignment {
+            before_to_after: Affine2 {
+                m: [[scale, 0.0, 3.0], [0.0, scale, -2.0]],
+            },
+            lens: LensEstimate::pinhole(LensMode::None, 1250, 800, None),
+            backend: Backend::Native,
+            keypoints: [900, 900],
+            matches: 700,
+            inliers: 600,
+            refined: 200,
+            residual_px,
+            debug: MatchDebug::default(),
+            stage_wall_s: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_scale_change_or_a_large_residual_is_implausible() {
+        assert!(check_plausible(&found(1.012, 0.029), true).is_ok());
+        assert!(check_plausible(&found(0.98, 0.1), true).is_ok());
+        let e = check_plausible(&found(1.9856, 0.03), true)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scale 1.9856") && e.contains("limit 1 +- 0.1"),
+            "{e}"
+        );
+        let e = check_plausible(&found(1.01, 5.61), true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("5.610 px") && e.contains("limit 1 px"), "{e}");
+        // Without the sub-pixel refinement the residual is that of the
+        // pyramid keypoints and is not held to the refined limit.
+        assert!(check_plausible(&found(1.01, 1.5), false).is_ok());
+    }
 
     #[test]
     fn degenerate_transforms_are_errors_naming_the_inliers() {
