@@ -40,6 +40,10 @@ pub enum MeshError {
         leading_nodes: usize,
         trailing_nodes: usize,
     },
+    /// The contour or block is not a plausible tread block (size, unit,
+    /// orientation) or the mesh's quality is not finite.
+    #[error("{0}")]
+    Implausible(String),
     /// A mesh file (`.inp`) has a problem at a line (1-based).
     #[error("{}:{line}: {reason}", file.display())]
     Parse {

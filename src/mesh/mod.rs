@@ -8,6 +8,7 @@ pub mod export;
 mod faces;
 mod hex;
 mod orient;
+pub mod plausible;
 mod quad;
 mod quality;
 mod sets;

@@ -109,6 +109,7 @@ pub fn contour_mesh(
     params: &MeshParams,
     leading: LeadingOption,
 ) -> Result<(QuadMesh, MeshSummary)> {
+    mesh::plausible::check_contour(contour)?;
     let (r, choice) = mesh_oriented(contour, params, leading)?;
     let mut s = summary("contour", &r.mesh, choice);
     s.spline_max_dev_mm = r.fit.max_dev_mm;
@@ -121,6 +122,7 @@ pub fn contour_mesh(
     s.mesh_area_mm2 = r.boundary.mesh_area;
     s.area_rel_error = r.boundary.area_rel_error;
     let q = check_quad(&r.mesh, &params.structured.quality)?;
+    mesh::plausible::check_finite_quality(q.min_scaled_jacobian, q.max_aspect_ratio)?;
     quality_fields(&mut s, &q);
     Ok((r.mesh, s))
 }
@@ -144,6 +146,7 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
                     });
                 }
             }
+            mesh::plausible::check_block_size(l, h)?;
             if !(1..=2000).contains(&nx) || !(1..=2000).contains(&ny) {
                 return Err(Error::Argument {
                     name: "--nx/--ny".into(),
@@ -158,6 +161,7 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
             s.mesh_area_mm2 = area;
             s.area_rel_error = (area - l * h) / (l * h);
             let q = check_quad(&m, &job.params.structured.quality)?;
+            mesh::plausible::check_finite_quality(q.min_scaled_jacobian, q.max_aspect_ratio)?;
             quality_fields(&mut s, &q);
             Ok((m, s))
         }
