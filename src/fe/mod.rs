@@ -33,6 +33,7 @@ pub mod model;
 pub mod observer;
 pub mod output;
 pub mod params;
+pub mod plausible;
 mod record;
 pub mod reference;
 pub mod solver;

@@ -201,8 +201,25 @@ pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>,
             })
         }
     };
+    let arg = |(name, value, reason): (&str, String, String)| Error::Argument {
+        name: if name == "--mu" && req.mu.is_none() {
+            format!("mu_sp ({source})")
+        } else {
+            name.to_string()
+        },
+        value,
+        reason,
+    };
+    crate::fe::plausible::check_condition(
+        req.pressure_mpa,
+        req.velocity_mm_s,
+        mu_sp,
+        &req.solver.friction,
+    )
+    .map_err(arg)?;
     let rig = campaign.as_ref().map_or(defaults::RIG, |c| c.rig);
     let program = defaults::program(&rig, req.pressure_mpa, req.velocity_mm_s, mu_sp);
+    crate::fe::plausible::check_program(&program).map_err(arg)?;
     Ok((program, material_file.build(), source))
 }
 
@@ -210,6 +227,15 @@ pub fn prepare(req: &SimulateRequest) -> Result<(TestProgram, Box<dyn Material>,
 /// failure, after writing the partial outputs, as `Err`).
 pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     let (mut program, material, source) = prepare(req)?;
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &req.mesh.nodes {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    crate::mesh::plausible::check_block_size(hi[0] - lo[0], hi[1] - lo[1])
+        .map_err(|e| Error::context(req.mesh_source.clone(), e))?;
     let mut mesh = req.mesh.clone();
     let (leading_edge, leading_reason) = apply_leading(&mut mesh, req.leading)?;
     let model = Model::block(&mesh, material.as_ref())?;
@@ -240,9 +266,31 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
     };
     let solver = Solver::new(&model, params)?;
     let (sim, step_walls, wall) = run_timed(&solver, &steps);
+    // A run without a solver failure must still have run its whole program
+    // and end with the contact closed; otherwise it is a failure too.
+    let inconsistent = match &sim.failure {
+        Some(_) => None,
+        None => {
+            let planned: Vec<&str> = steps.iter().map(|s| s.name.as_str()).collect();
+            crate::fe::plausible::check_run(
+                &planned,
+                &sim.steps,
+                program.pressure_mpa * program.area_mm,
+            )
+            .err()
+        }
+    };
     let result = SimulateResult {
-        status: sim.status(),
-        error: sim.failure.as_ref().map(|e| e.to_string()),
+        status: if inconsistent.is_some() {
+            RunStatus::Failed
+        } else {
+            sim.status()
+        },
+        error: sim
+            .failure
+            .as_ref()
+            .map(|e| e.to_string())
+            .or_else(|| inconsistent.clone()),
         mesh: req.mesh_source.clone(),
         elements: req.mesh.elements.len(),
         nodes: req.mesh.nodes.len(),
@@ -275,15 +323,20 @@ pub fn simulate(req: &SimulateRequest) -> Result<SimulateResult> {
         program,
     };
     write_outputs(req, &sim, &result)?;
-    match &sim.failure {
-        Some(e) => Err(Error::context(
+    let shown = crate::io::final_path(&req.out);
+    match (&sim.failure, inconsistent) {
+        (Some(e), _) => Err(Error::context(
             format!(
                 "simulate (partial results up to the last converged increment in {})",
-                req.out.display()
+                shown.display()
             ),
             e.clone(),
         )),
-        None => Ok(result),
+        (None, Some(reason)) => Err(Error::stage(
+            format!("simulate (results in {}, marked failed)", shown.display()),
+            format!("{reason}; the run does not match its test program, do not use its results"),
+        )),
+        (None, None) => Ok(result),
     }
 }
 
@@ -412,7 +465,7 @@ pub fn compare_with_calculix(
     let deck = calculix::compression_deck(mesh, yeoh, dmax, increments, centre);
     std::fs::create_dir_all(work).map_err(|e| Error::io(work, e))?;
     let inp = work.join("compress.inp");
-    std::fs::write(&inp, &deck.text).map_err(|e| Error::io(&inp, e))?;
+    crate::io::write_file(&inp, &deck.text)?;
     let t0 = std::time::Instant::now();
     let out = std::process::Command::new("ccx")
         .arg("-i")
