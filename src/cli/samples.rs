@@ -32,12 +32,12 @@ pub struct Args {
     pub bench_cases: bool,
     /// With --bench-cases: only these cases (comma-separated names, of
     /// either set).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', requires = "bench_cases")]
     pub cases: Vec<String>,
     /// With --bench-cases: which cases, `standard` (synth::bench_cases),
     /// `holdout` (synth::holdout_cases: another camera set-up and
     /// rendering) or `all`.
-    #[arg(long, default_value = "standard")]
+    #[arg(long, default_value = "standard", requires = "bench_cases")]
     pub set: CaseSet,
 }
 

@@ -221,6 +221,32 @@ pub fn fit_prony_file(
     params: &PronyFitParams,
     out: &Path,
 ) -> Result<PronyFitOutput> {
+    // The output must be a material file the reader accepts: C10 and ν are
+    // checked here by the reader's own rule (a TOML with ν = 0.7 was written
+    // and then refused by `material.toml` itself).
+    let yeoh = crate::config::YeohParams {
+        c10: params.c10,
+        c20: 0.0,
+        c30: 0.0,
+        poisson: params.poisson,
+    };
+    crate::material::Yeoh::from_poisson(params.c10, 0.0, 0.0, params.poisson, 1.0).map_err(
+        |e| {
+            let flag = if e.key.ends_with("poisson") {
+                "--poisson"
+            } else {
+                "--c10"
+            };
+            Error::Argument {
+                name: flag.into(),
+                value: e.value.clone(),
+                reason: format!(
+                    "{} {} (the rule of material.toml [yeoh], which would refuse the written file)",
+                    e.key, e.reason
+                ),
+            }
+        },
+    )?;
     let points = read_master_curve(data)?;
     if points.len() < params.branches + 1 {
         let t = read_csv(data)?;
@@ -252,6 +278,20 @@ pub fn fit_prony_file(
             prony_toml(&fit.prony)
         ),
     };
+    // The written file is read back by the material reader (with the
+    // `[yeoh]` it is meant for when only `[maxwell]` is written).
+    let check = match material {
+        Some(_) => toml.clone(),
+        None => format!("{}\n{toml}", crate::config::yeoh_toml(&yeoh)),
+    };
+    MaterialFile::parse(&check, &out.join("prony.toml")).map_err(|e| {
+        Error::stage(
+            "fit prony",
+            format!(
+                "the fitted parameters do not form a valid material file, nothing written: {e}"
+            ),
+        )
+    })?;
     let dir = OutDir::new(out)?;
     dir.write("prony.toml", &toml)?;
     dir.write(
