@@ -58,6 +58,9 @@ fn check_folder(name: &str, mass_tol_pct: f64) {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let truth = json(&dir.join("truth.json"));
     let r = json(&out.join("photos.json"));
+    // The bundled pairs pass every plausibility check without a warning.
+    assert_eq!(r["warnings"], serde_json::json!([]), "{}", r["warnings"]);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"));
 
     // Alignment: RMS over the before block's corners and centre, against the true matrix.
     let h: Vec<f64> = r["alignment"]["before_to_after"]
@@ -218,4 +221,50 @@ fn missing_test_toml_exit_2() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("test.toml"), "{err}");
     std::fs::remove_dir_all(&work).unwrap();
+}
+
+/// A block length in test.toml 3 % off the campaign's: the result is
+/// usable, with a warning on stderr and in photos.json.
+#[test]
+fn a_length_off_the_campaign_warns_in_stderr_and_photos_json() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/lab-a");
+    let camp = tmp("warn-campaign");
+    std::fs::create_dir_all(camp.join("tests/p1.2-v100")).unwrap();
+    for f in ["campaign.toml", "friction.csv", "material.toml", "wear.csv"] {
+        std::fs::copy(root.join(f), camp.join(f)).unwrap();
+    }
+    let test = camp.join("tests/p1.2-v100");
+    for f in [
+        "before.png",
+        "after.png",
+        "mass.csv",
+        "truth.json",
+        "test.toml",
+    ] {
+        std::fs::copy(root.join("tests/p1.2-v100").join(f), test.join(f)).unwrap();
+    }
+    let toml = std::fs::read_to_string(test.join("test.toml")).unwrap();
+    assert!(toml.contains("block_length_mm = 30.0000"));
+    std::fs::write(
+        test.join("test.toml"),
+        toml.replace("block_length_mm = 30.0000", "block_length_mm = 30.9"),
+    )
+    .unwrap();
+    let out = tmp("warn-out");
+    let o = bin()
+        .arg("photos")
+        .arg(&test)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("warning") && err.contains("+3.0 %"), "{err}");
+    let w = json(&out.join("photos.json"))["warnings"].clone();
+    let w = w.as_array().unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("block_length_mm = 30.9"));
+    std::fs::remove_dir_all(&camp).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
 }

@@ -242,3 +242,59 @@ fn leading_edge_from_the_contour_sets_the_sliding_direction() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A second run into the folder of an earlier, longer one replaces it
+/// whole: none of the earlier run's frames stays beside the new frames.pvd.
+#[test]
+fn a_second_run_replaces_the_folder_of_the_first() {
+    let out = std::env::temp_dir().join(format!("tw-cli-sim-again-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = |steps: &str| {
+        let o = bin()
+            .args([
+                "simulate",
+                "--block",
+                "30x11.245",
+                "--nx",
+                "10",
+                "--ny",
+                "4",
+                "--campaign",
+                "samples/lab-a",
+                "--pressure",
+                "0.8",
+                "--velocity",
+                "100",
+                "--steps",
+                steps,
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut frames: Vec<String> = std::fs::read_dir(out.join("frames"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        frames.sort();
+        frames
+    };
+    let first = run("contact,loading");
+    let second = run("contact");
+    assert!(first.len() > second.len(), "{first:?} vs {second:?}");
+    let pvd = std::fs::read_to_string(out.join("frames.pvd")).unwrap();
+    for f in &second {
+        assert!(pvd.contains(f.as_str()), "{f} not in frames.pvd");
+    }
+    assert_eq!(pvd.matches("<DataSet").count(), second.len());
+    let parent = out.parent().unwrap();
+    let name = out.file_name().unwrap().to_string_lossy().into_owned();
+    let left: Vec<String> = std::fs::read_dir(parent)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(&format!(".{name}.")))
+        .collect();
+    assert!(left.is_empty(), "left beside the output: {left:?}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
