@@ -10,16 +10,17 @@ use super::{FrictionLaw, StepSummary, TestProgram};
 
 /// Plausible nominal contact pressure, MPa. Tyre contact pressures are
 /// 0.2-1 MPa for cars and up to about 3 MPa for trucks and aircraft (the
-/// campaign grid: 0.4-1.6 MPa); at 5 MPa the rubber block is compressed by
-/// a fifth of its height, beyond the strains its Yeoh parameters are fitted
-/// to, and at 100 MPa the mesh folds in the loading step.
-pub const PRESSURE_RANGE_MPA: [f64; 2] = [0.01, 5.0];
+/// campaign grid: 0.4-1.6 MPa); 10 MPa is the limit of the command line
+/// (`treadwear simulate --pressure`) as well, and at 100 MPa the mesh folds
+/// in the loading step.
+pub const PRESSURE_RANGE_MPA: [f64; 2] = [0.01, 10.0];
 
 /// Plausible sliding velocity, mm/s: a linear friction tester slides at
-/// 0.01-3000 mm/s (the campaign grid: 10-3000); the rig's own limit is that
-/// the counter surface reaches the velocity on its aluminium run-up (see
+/// 0.01-3000 mm/s (the campaign grid: 10-3000); 1e5 mm/s is the limit of
+/// the command line as well. The rig's own, tighter limit is that the
+/// counter surface reaches the velocity on its aluminium run-up (see
 /// [`check_program`]).
-pub const VELOCITY_RANGE_MM_S: [f64; 2] = [1e-3, 1e4];
+pub const VELOCITY_RANGE_MM_S: [f64; 2] = [1e-3, 1e5];
 
 /// Largest friction coefficient. Rubber on dry abrasive paper reaches 1-2
 /// (the campaign: 0.8-1.0); above 3 the value is not a friction coefficient
@@ -43,6 +44,16 @@ pub const MIN_V_OVER_EPS: f64 = 3.0;
 /// of the solve), so a converged increment holds it to the Newton
 /// tolerance; a larger difference is a contact that opened.
 pub const MAX_LOAD_DEVIATION: f64 = 0.01;
+
+/// A number as typed: exponent form for large and small ones (1e6, not
+/// 1000000).
+fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
 
 /// Check p, v, μ and the friction regularisation; the error names the
 /// flag, the value found and the range.
@@ -80,7 +91,7 @@ pub fn check_condition(
             if !(g_crit_mm > 0.0 && g_crit_mm <= MAX_G_CRIT_MM) {
                 return Err((
                     "--friction",
-                    format!("bilinear:{g_crit_mm}"),
+                    format!("bilinear:{}", short(g_crit_mm)),
                     format!("the elastic slip g_crit must lie in (0, {MAX_G_CRIT_MM}] mm (default 0.05 mm): a longer one keeps the block from sliding"),
                 ));
             }
@@ -89,7 +100,7 @@ pub fn check_condition(
             if !(eps_mm_s > 0.0 && velocity_mm_s >= MIN_V_OVER_EPS * eps_mm_s) {
                 return Err((
                     "--friction",
-                    format!("tanh:{eps_mm_s}"),
+                    format!("tanh:{}", short(eps_mm_s)),
                     format!(
                         "the regularisation velocity must be > 0 and at most v / {MIN_V_OVER_EPS} = {} mm/s, so that sliding reaches 99.5 % of mu",
                         velocity_mm_s / MIN_V_OVER_EPS
@@ -204,6 +215,7 @@ mod tests {
         let e = check_condition(1.2, 100.0, 0.9, &FrictionLaw::Bilinear { g_crit_mm: 1e6 })
             .unwrap_err();
         assert_eq!(e.0, "--friction");
+        assert_eq!(e.1, "bilinear:1e6");
         assert!(e.2.contains("(0, 1] mm"), "{}", e.2);
         assert!(check_condition(1.2, 100.0, 0.9, &FrictionLaw::Tanh { eps_mm_s: 1.0 }).is_ok());
         assert!(check_condition(1.2, 100.0, 0.9, &FrictionLaw::Tanh { eps_mm_s: 50.0 }).is_err());

@@ -56,7 +56,7 @@ fn check_top_y(photo: &Path, top_y: f64, height: u32) -> Result<()> {
             name: "--top-y".into(),
             value: top_y.to_string(),
             reason: format!(
-                "the top row must lie inside {} (rows 0..{height}); give the row of the glued top in px, or leave --top-y out to detect it",
+                "the top surface row {top_y} must lie inside {} (rows 0..{height}); give the row of the glued top in px, or leave --top-y out to detect it",
                 photo.display()
             ),
         });

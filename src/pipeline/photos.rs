@@ -129,12 +129,31 @@ pub fn measure_pair(before: &RgbImage, after: &RgbImage, p: &PairParams) -> Resu
         .map_err(|e| Error::context("before photo", e))?;
     let ca = contour_from_photo(after, &p.contour_after)
         .map_err(|e| Error::context("after photo", e))?;
+    // The before photo in its own frame: it defines the frame of the pair,
+    // so it must show the block upright (the after photo is checked
+    // through the alignment below).
+    let own = crate::photo::contour_in_mm(&cb, p.length_mm)
+        .map_err(|e| Error::context("before photo", e))?;
+    crate::photo::plausible::check_block(&own.contour, own.px_per_mm)
+        .map_err(|reason| Error::stage("before photo", reason))?;
     let contour_s = t0.elapsed().as_secs_f64();
     let ex = Exclusion {
         before: vec![bbox_rect(cb.block_mask_bbox)],
         after: vec![bbox_rect(ca.block_mask_bbox)],
     };
     let (al, gray, align_s, align_cpu_s) = align_pair(before, after, &ex, &p.align)?;
+    let m = &al.before_to_after.m;
+    let turn = m[1][0].atan2(m[0][0]).to_degrees();
+    if turn.abs() > MAX_AFTER_TURN_DEG {
+        return Err(Error::stage(
+            "after photo",
+            format!(
+                "the after photo is turned by {turn:.1} degrees against the before photo (limit {MAX_AFTER_TURN_DEG} degrees): \
+                 it is upside down, and its contour is closed along the worn face instead of the glued top; \
+                 rotate it by 180 degrees"
+            ),
+        ));
+    }
     let t1 = Instant::now();
     let pair = align::pair_in_mm(&al, &cb, &ca, p.length_mm)?;
     for (name, c) in [
@@ -285,6 +304,15 @@ fn campaign_block_height(file: &Path) -> Result<Option<f64>> {
         .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
         .filter(|h| h.is_finite() && *h > 0.0))
 }
+
+/// Largest turn of the after photo against the before photo, degrees.
+/// The after photo's contour is closed along the top line the contour
+/// stage finds in that photo: turned by 90 degrees that line is a side
+/// wall, which the alignment turns back beside the block (the wear in the
+/// bottom band is unchanged), but turned by more than 135 degrees it is the
+/// worn face, cut off as if it were the glued top (-39.6 % mass loss on the
+/// sample pair).
+pub const MAX_AFTER_TURN_DEG: f64 = 135.0;
 
 /// Largest relative difference between `test.toml`'s `[photo]
 /// block_length_mm` (which scales the photos) and `campaign.toml`'s
