@@ -1400,7 +1400,12 @@ fn wear_law(_: &[u8], p: &Path) -> Outcome {
     let w = read_wear_law(p).map_err(|e| e.to_string())?;
     Ok((|| {
         positive("k_w", w.k_w)?;
-        positive("a_w", w.a_w)
+        positive("a_w", w.a_w)?;
+        for e in &w.extension {
+            // An accepted extension is one the wear stage can evaluate.
+            e.extension().check()?;
+        }
+        Ok(())
     })())
 }
 
@@ -1556,6 +1561,22 @@ fn wear_law_seed() -> Vec<u8> {
         k_w: 3.857e-4,
         a_w: 1.0,
         basis: WearBasis::Block,
+        extension: vec![
+            treadwear::config::ExtensionTable {
+                covariate: "temperature_rise_c".into(),
+                form: "exponential".into(),
+                x0: 12.3,
+                b: 0.018,
+                c: None,
+            },
+            treadwear::config::ExtensionTable {
+                covariate: "pressure_mpa".into(),
+                form: "log_quadratic".into(),
+                x0: 0.8,
+                b: 0.2,
+                c: Some(-0.1),
+            },
+        ],
     }
     .to_toml()
     .into_bytes()

@@ -18,7 +18,7 @@ pub enum MethodArg {
 pub struct Args {
     /// Side photo of the block (PNG or JPEG).
     pub photo: PathBuf,
-    /// Measured block length in mm, at most 1000 (maps the two horizontally
+    /// Measured block length in mm, 2..200 (maps the two horizontally
     /// extreme contour points).
     #[arg(long, allow_hyphen_values = true)]
     pub length_mm: f64,
@@ -75,24 +75,9 @@ pub fn run(args: &Args) -> Result<()> {
                 reason: "must be a row in px".into(),
             });
         }
-        if t < 0.0 {
-            return Err(Error::Argument {
-                name: "--top-y".into(),
-                value: t.to_string(),
-                reason: "must be a row in px, >= 0 (row 0 is the photo's top edge)".into(),
-            });
-        }
     }
-    if args.length_mm.is_finite() && args.length_mm > super::BLOCK_MAX_MM {
-        return Err(Error::Argument {
-            name: "--length-mm".into(),
-            value: super::short(args.length_mm),
-            reason: format!(
-                "above {} mm: a tread block is millimetres to centimetres long; is the unit mm?",
-                super::BLOCK_MAX_MM
-            ),
-        });
-    }
+    // The range of --length-mm and --top-y inside the photo are the photo
+    // stage's plausibility checks (src/photo/plausible.rs, docs/photo.md).
     let dir =
         crate::pipeline::contour::run_contour(&args.photo, args.length_mm, &params, &args.out)?;
     println!("wrote {}", dir.display());

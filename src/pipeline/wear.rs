@@ -358,8 +358,24 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
         mu.note.map(|n| format!("; {n}")).unwrap_or_default()
     );
     let material = campaign.material.build();
+    // The physical ranges of `simulate` (docs/fe.md): a condition the
+    // tester cannot run would make the solver run something else.
+    let test_toml = test_dir.join("test.toml").display().to_string();
+    let arg = |(name, value, reason): (&'static str, String, String)| Error::Argument {
+        name: format!("{name} ({test_toml})"),
+        value,
+        reason,
+    };
+    crate::fe::plausible::check_condition(
+        case.pressure_mpa,
+        case.velocity_mm_s,
+        mu.mu,
+        &req.solver.friction,
+    )
+    .map_err(arg)?;
     let mut program =
         defaults::program(&campaign.rig, case.pressure_mpa, case.velocity_mm_s, mu.mu);
+    crate::fe::plausible::check_program(&program).map_err(arg)?;
     program.area_mm = Model::block(&req.mesh, material.as_ref())?.top_length();
     let steps = program.steps();
     let test = WearTest {
@@ -503,7 +519,7 @@ pub fn wear(req: &WearRequest) -> Result<WearReport> {
             "wear",
             format!(
                 "{e}; {done} in {}/wear.json (\"status\": \"failed\")",
-                req.out.display()
+                crate::io::final_path(&req.out).display()
             ),
         ));
     }
