@@ -119,6 +119,18 @@ fn opt(t: &CsvTable, name: &str, line: usize, cells: &[String]) -> Result<Option
     }
 }
 
+/// An optional value that must be ≥ 0 (a standard deviation).
+fn non_negative(v: Option<f64>, t: &CsvTable, name: &str, line: usize) -> Result<Option<f64>> {
+    match v {
+        Some(x) if x < 0.0 => Err(t.error(
+            line,
+            name,
+            format!("{x} must not be negative (a standard deviation)"),
+        )),
+        v => Ok(v),
+    }
+}
+
 /// The cell of column `c` (called `name`) as a number > 0.
 fn positive(t: &CsvTable, c: usize, name: &str, line: usize, cells: &[String]) -> Result<f64> {
     let v = t.parse_f64(line, name, &cells[c])?;
@@ -247,8 +259,22 @@ impl WearTable {
                 velocity_mm_s: positive(t, cv, "velocity_mm_s", line, cells)?,
                 sliding_distance_mm: positive(t, cd, "sliding_distance_mm", line, cells)?,
                 mass_loss_mg: mass,
-                mass_loss_std_mg: opt(t, "mass_loss_std_mg", line, cells)?,
-                repetitions: opt(t, "repetitions", line, cells)?,
+                mass_loss_std_mg: non_negative(
+                    opt(t, "mass_loss_std_mg", line, cells)?,
+                    t,
+                    "mass_loss_std_mg",
+                    line,
+                )?,
+                repetitions: match opt(t, "repetitions", line, cells)? {
+                    Some(r) if !(r >= 1.0 && r.fract() == 0.0) => {
+                        return Err(t.error(
+                            line,
+                            "repetitions",
+                            format!("{r} must be a whole number of repetitions >= 1"),
+                        ))
+                    }
+                    r => r,
+                },
                 mu: opt(t, "mu", line, cells)?,
                 extra: extras(t, &extra_idx, line, cells)?,
             });

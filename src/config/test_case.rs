@@ -187,6 +187,16 @@ impl MassSeries {
                         ),
                     ));
                 }
+                if d <= prev.sliding_distance_mm {
+                    return Err(t.error(
+                        line,
+                        "sliding_distance_mm",
+                        format!(
+                            "{d} mm does not exceed the {} mm of line {}: the sliding distance is cumulative and grows with the run",
+                            prev.sliding_distance_mm, prev.line
+                        ),
+                    ));
+                }
                 if m < prev.mass_loss_mg - MASS_DECREASE_TOLERANCE_MG {
                     return Err(t.error(
                         line,

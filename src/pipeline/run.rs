@@ -513,6 +513,23 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
             ));
         }
     }
+    // Settings that would fail every test are refused before any work.
+    if job.runs == Some(0) {
+        return Err(Error::Argument {
+            name: "--runs".into(),
+            value: "0".into(),
+            reason: "a wear test needs at least one run".into(),
+        });
+    }
+    for (name, v) in [("--nx", job.nx), ("--ny", job.ny)] {
+        if v == 0 {
+            return Err(Error::Argument {
+                name: name.into(),
+                value: "0".into(),
+                reason: "a mesh needs at least one element in each direction".into(),
+            });
+        }
+    }
     crate::io::check_target(&job.out)?;
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
     let jobs = job.jobs.max(1).min(tests.len());

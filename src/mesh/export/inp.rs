@@ -649,7 +649,21 @@ pub fn read_inp(text: &str, file: &Path) -> crate::Result<QuadMesh> {
         if n.len() != 4 {
             return Err(err(file, *line, format!("element {id} is {t}: read_inp reads 4-node plane elements (use read_inp_hex for C3D8)")).into());
         }
-        elements.push([n[0], n[1], n[2], n[3]]);
+        let el = [n[0], n[1], n[2], n[3]];
+        let area = crate::polygon::signed_area(&el.map(|k| nodes[k]));
+        if area.is_nan() || area <= 0.0 {
+            let ids: Vec<String> = el.iter().map(|&k| p.nodes[k].0.to_string()).collect();
+            return Err(err(
+                file,
+                *line,
+                format!(
+                    "element {id} (nodes {}) is inverted or degenerate: its nodes run clockwise or enclose no area ({area:.3e} mm^2); a plane element's nodes go counter-clockwise",
+                    ids.join(" ")
+                ),
+            )
+            .into());
+        }
+        elements.push(el);
     }
     check_grid(p.grid, false, nodes.len(), elements.len(), file)?;
     let grid = p.grid.map(|(g, _, _)| g);
