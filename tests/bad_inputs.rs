@@ -52,6 +52,10 @@ struct Case {
     not_stderr: Vec<String>,
     #[serde(default)]
     slow: bool,
+    /// `"opencv"`: only in a build with the `opencv` feature; `"!opencv"`:
+    /// only in one without it (a case about the feature's absence).
+    #[serde(default)]
+    feature: Option<String>,
     #[serde(default)]
     timeout_s: Option<f64>,
     #[serde(default)]
@@ -516,6 +520,16 @@ fn load() -> (Vec<Case>, usize) {
 fn bad_input_catalogue() {
     let start = Instant::now();
     let (cases, files) = load();
+    let built = |c: &Case| match c.feature.as_deref() {
+        None => true,
+        Some("opencv") => cfg!(feature = "opencv"),
+        Some("!opencv") => !cfg!(feature = "opencv"),
+        Some(f) => panic!(
+            "case {} ({}): feature = \"{f}\" is not \"opencv\" or \"!opencv\"",
+            c.name, c.source
+        ),
+    };
+    let cases: Vec<Case> = cases.into_iter().filter(|c| built(c)).collect();
     let all = std::env::var("TREADWEAR_CATALOGUE_ALL").is_ok_and(|v| v == "1");
     let only = std::env::var("TREADWEAR_CATALOGUE_ONLY").ok();
     let total = cases.len();
