@@ -72,13 +72,7 @@ pub fn from_leftmost(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
 fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let q = [a[0] + t * dx, a[1] + t * dy];
-    let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+    let d = crate::polygon::distance_to_segment(p, a, b);
     let ny = if l2 > 0.0 { -dx / l2.sqrt() } else { 0.0 };
     (d, ny)
 }

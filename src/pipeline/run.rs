@@ -229,13 +229,10 @@ pub fn prepare_test(
     std::sync::Arc<TestPrep>,
     Walls,
 )> {
+    // A missing folder is refused by the callers before they stage
+    // anything (`run_test_with`, `campaign_tests`); read_test_folder names
+    // it too.
     let test_dir = job.campaign.join("tests").join(test);
-    if !test_dir.is_dir() {
-        return Err(Error::config(
-            test_dir,
-            "test folder not found (expected <campaign>/tests/<name>/ as in docs/formats.md)",
-        ));
-    }
     let inputs = read_test_folder(&test_dir)?;
     let mass_rows: Vec<(u32, f64)> = crate::config::TestCase::read(&test_dir)?
         .mass

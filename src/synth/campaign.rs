@@ -291,16 +291,20 @@ pub fn material_toml(density_g_per_mm3: f64) -> String {
     )
 }
 
+/// The column descriptions that open a generated `friction.csv`.
+pub(crate) const FRICTION_HEADER: &str =
+    "# Quasi-steady friction characteristic on grit-60 sand paper (synthetic).\n\
+     # pressure_mpa: mean contact pressure, N/mm^2\n\
+     # velocity_mm_s: sliding velocity, mm/s\n\
+     # mu: mean steady-state coefficient of friction over the repetitions, -\n\
+     # mu_std: standard deviation of mu over the repetitions, -\n\
+     # repetitions: number of conditioned blocks tested, -\n";
+
 /// `friction.csv`.
 pub fn friction_csv(rows: &[FrictionRow]) -> String {
-    let mut s = String::from(
-        "# Quasi-steady friction characteristic on grit-60 sand paper (synthetic).\n\
-         # pressure_mpa: mean contact pressure, N/mm^2\n\
-         # velocity_mm_s: sliding velocity, mm/s\n\
-         # mu: mean steady-state coefficient of friction over the repetitions, -\n\
-         # mu_std: standard deviation of mu over the repetitions, -\n\
-         # repetitions: number of conditioned blocks tested, -\n\
-         # generated as mu = 1.22 (p/0.4)^-0.304 (1 + 0.025 sin(0.9 ln(v/10))) with 1 % noise\n\
+    let mut s = String::from(FRICTION_HEADER);
+    s.push_str(
+        "# generated as mu = 1.22 (p/0.4)^-0.304 (1 + 0.025 sin(0.9 ln(v/10))) with 1 % noise\n\
          pressure_mpa,velocity_mm_s,mu,mu_std,repetitions\n",
     );
     for r in rows {

@@ -689,14 +689,7 @@ fn header(s: &mut String, base: &str, extra: &[String]) {
 
 /// `friction.csv` with the bundled campaign's column descriptions.
 fn friction_csv(extra: &[String], lines: &[String]) -> String {
-    let mut s = String::from(
-        "# Quasi-steady friction characteristic on grit-60 sand paper (synthetic).\n\
-         # pressure_mpa: mean contact pressure, N/mm^2\n\
-         # velocity_mm_s: sliding velocity, mm/s\n\
-         # mu: mean steady-state coefficient of friction over the repetitions, -\n\
-         # mu_std: standard deviation of mu over the repetitions, -\n\
-         # repetitions: number of conditioned blocks tested, -\n",
-    );
+    let mut s = String::from(super::campaign::FRICTION_HEADER);
     extra_comments(&mut s, extra);
     header(
         &mut s,
