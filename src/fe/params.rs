@@ -36,6 +36,17 @@ pub struct Params {
     /// this factor (the residual mixes penalty-stiff contact rows with the
     /// body's, so a strict decrease rejects good steps).
     pub full_step_growth: f64,
+    /// A backtracked step (α < 1) that lowers ‖R‖₂ by less than this
+    /// fraction makes the next Newton step a full one, whatever its
+    /// residual (0 disables). Near a change of the contact status (stick to
+    /// slip, a node closing) the residual mixes penalty-stiff contact rows
+    /// with the body's, short steps stall at the same residual for many
+    /// iterations, and the full step that changes the status is what
+    /// converges; the converged answer does not depend on it. Measured with
+    /// `treadwear bench fe --profile`: 0.25 saves 58 of 401 assemblies in
+    /// the five-step run (same increments, same forces) and 166 of 283 in
+    /// the frictionless compression (docs/fe-speed.md).
+    pub stagnation: f64,
     /// Keep a frame per increment (for `.vtu` output).
     pub keep_frames: bool,
     /// Newton predictor: start each increment from the linear extrapolation
@@ -67,6 +78,7 @@ impl Default for Params {
             max_increment: 1.0,
             line_search: 5,
             full_step_growth: 10.0,
+            stagnation: 0.25,
             keep_frames: true,
             predictor: true,
             static_pivots: true,

@@ -308,6 +308,10 @@ impl<'s> Stepper<'s> {
         let loads = held.loads;
         let mut rnorm = norm_inf(&ev.res);
         let mut it = 0;
+        // After a backtracked step that barely reduced the residual, the
+        // next step is taken in full (see `Params::stagnation`).
+        let mut force_full = false;
+        let stagnation = sys.params.stagnation;
         while rnorm > sys.tolerance(loads.load, &ev.fint) {
             if it >= sys.params.max_newton {
                 return Err(Attempt::Diverged {
@@ -334,8 +338,18 @@ impl<'s> Stepper<'s> {
                     iterations: counts.iterations,
                 });
             }
+            let r2_before = norm2(&ev.res);
             let alpha = self
-                .line_search(x, &ws.du, &mut ws.ut, ev, trial, held, &mut ws.counts)
+                .line_search(
+                    x,
+                    &ws.du,
+                    &mut ws.ut,
+                    ev,
+                    trial,
+                    held,
+                    &mut ws.counts,
+                    force_full,
+                )
                 .map_err(|inverted| match inverted {
                     Some((element, det_f)) => Attempt::Inverted { element, det_f },
                     None => Attempt::Diverged {
@@ -344,6 +358,7 @@ impl<'s> Stepper<'s> {
                     },
                 })?;
             let rn = norm_inf(&ev.res);
+            force_full = alpha < 1.0 && norm2(&ev.res) > (1.0 - stagnation) * r2_before;
             // Round-off floor: a correction below 1e-12 of the element size
             // with a residual near the tolerance is converged.
             if alpha == 1.0
@@ -367,9 +382,11 @@ impl<'s> Stepper<'s> {
     /// the full step is taken unless it raises the residual by more than
     /// `full_step_growth`; otherwise α is halved until the residual
     /// decreases; if none does, the full Newton step (active-set changes may
-    /// raise the residual transiently). On acceptance the iterate and `ev`
-    /// are updated and α is returned; otherwise the last inverted element,
-    /// if any.
+    /// raise the residual transiently). With `force_full` (the previous
+    /// step stagnated, [`super::Params::stagnation`]) the full step is taken
+    /// whatever its residual, unless it inverts an element. On acceptance
+    /// the iterate and `ev` are updated and α is returned; otherwise the
+    /// last inverted element, if any.
     #[allow(clippy::too_many_arguments)]
     fn line_search(
         &self,
@@ -380,6 +397,7 @@ impl<'s> Stepper<'s> {
         trial: &mut Evaluation,
         held: Held,
         counts: &mut SolveCounts,
+        force_full: bool,
     ) -> Result<f64, Option<(usize, f64)>> {
         let sys = &self.system;
         let r2 = norm2(&ev.res);
@@ -408,7 +426,8 @@ impl<'s> Stepper<'s> {
                     } else {
                         1.0
                     };
-                    if (r2t < r2 * growth || n_ls == 0 || fallback) && r2t.is_finite() {
+                    if (r2t < r2 * growth || n_ls == 0 || fallback || force_full) && r2t.is_finite()
+                    {
                         std::mem::swap(&mut x.u, ut);
                         x.ys = yt;
                         std::mem::swap(ev, trial);
