@@ -99,13 +99,7 @@ pub fn load_mesh(
         (Some(p), _) => crate::pipeline::simulate::read_mesh(p),
         (None, Some(b)) => {
             let (l, h) = parse_block(b)?;
-            if nx == 0 || ny == 0 {
-                return Err(Error::Argument {
-                    name: "--nx/--ny".into(),
-                    value: format!("{nx}x{ny}"),
-                    reason: "need at least one element in each direction".into(),
-                });
-            }
+            crate::pipeline::mesh::check_segments(nx, ny)?;
             Ok((
                 QuadMesh::rectangle(l, h, nx, ny),
                 format!("rectangle {l} x {h} mm, {nx} x {ny} elements"),

@@ -232,6 +232,16 @@ impl CampaignFile {
         }))
     }
 
+    /// Read and validate the `[rig]` of `<dir>/campaign.toml` by the rules
+    /// of [`CampaignFile::read`] (required, every key checked), without the
+    /// material: for the commands that do not simulate (`fit wear`, `loop`)
+    /// but must not accept a campaign the others refuse.
+    pub fn read_rig(dir: &Path) -> Result<Rig> {
+        let (src, raw) = Source::read(dir)?;
+        let doc = src.doc();
+        Ok(Rig::from_toml(&doc, &doc.table("rig", raw.rig)?)?)
+    }
+
     /// Read and validate `<dir>/campaign.toml` (the material by path is read
     /// relative to `dir`).
     pub fn read(dir: &Path) -> Result<CampaignFile> {

@@ -12,8 +12,8 @@
 //! contour_level = 0.9        # paper chain: marching-squares level, 0..1
 //!
 //! [mesh]                     # contour -> structured quad mesh
-//! nx = 25                    # elements along the contact surface, >= 1
-//! ny = 9                     # elements along each side, >= 1
+//! nx = 25                    # elements along the contact surface, 1..=2000
+//! ny = 9                     # elements along each side, 1..=2000
 //! smoothing_mm2 = 0.01       # B-spline smoothing budget, mm^2, > 0
 //! min_scaled_jacobian = 0.2  # acceptance limit, (0, 1]
 //!
@@ -55,6 +55,14 @@ use crate::mesh::MeshParams;
 use crate::photo::{ContourParams, Method};
 use serde::Deserialize;
 use std::path::Path;
+
+/// Most elements of a structured mesh along one direction (`nx` along the
+/// contact surface, `ny` along each side), for `[mesh]` of a `--params`
+/// file and `--nx` / `--ny` of every command: 2000 segments on a 30 mm block
+/// are 15 µm elements, below the photo's 40 µm pixel; 2000 x 2000 quads are
+/// 4e6 elements, far beyond what the wear test solves in a useful time (the
+/// paper's mesh is 25 x 9).
+pub const MAX_MESH_SEGMENTS: usize = 2000;
 
 /// A parameter file: one optional table per stage.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -206,8 +214,16 @@ impl StageParams {
         let sigma = p.photo.gaussian_sigma.map(f64::from);
         doc.optional("photo.gaussian_sigma", sigma)?;
         for (key, v) in [("mesh.nx", p.mesh.nx), ("mesh.ny", p.mesh.ny)] {
-            if v == Some(0) {
-                return Err(doc.value(key, 0, "must be at least 1").into());
+            match v {
+                Some(0) => return Err(doc.value(key, 0, "must be at least 1").into()),
+                Some(n) if n > MAX_MESH_SEGMENTS => {
+                    let reason = format!(
+                        "more than {MAX_MESH_SEGMENTS} elements along one direction \
+                         (the largest a mesh may have; the paper's mesh is 25 x 9): give 1..={MAX_MESH_SEGMENTS}"
+                    );
+                    return Err(doc.value(key, n, reason).into());
+                }
+                _ => {}
             }
         }
         doc.optional("mesh.smoothing_mm2", p.mesh.smoothing_mm2)?;

@@ -1,5 +1,6 @@
 //! friction.csv and wear.csv (docs/formats.md): the quasi-steady friction and
-//! wear characteristics, one row per test condition. Every error names the
+//! wear characteristics, one row per test condition (a condition, the pair
+//! pressure and velocity, given twice is an error naming both lines). Every error names the
 //! file, the line and the column. Extra numeric columns are kept (candidate
 //! covariates for the residual analysis, `src/discrepancy/`); an extra column
 //! with a cell that is not a number is not a covariate: it is ignored and
@@ -189,7 +190,7 @@ impl FrictionTable {
             });
         }
         if rows.is_empty() {
-            return Err(t.error(1, "*", "no data rows"));
+            return Err(t.error(t.header_line, "*", "no data rows"));
         }
         Ok(FrictionTable {
             file: t.file.clone(),
@@ -246,17 +247,37 @@ impl WearTable {
         let cd = t.column("sliding_distance_mm")?;
         let cm = t.column("mass_loss_mg")?;
         let (extra_idx, extra_columns, notes) = numeric_extras(t, &Self::KNOWN);
-        let mut rows = Vec::new();
+        let mut rows: Vec<WearRow> = Vec::new();
         for (line, cells) in &t.rows {
             let line = *line;
             let mass = t.parse_f64(line, "mass_loss_mg", &cells[cm])?;
             if mass < 0.0 {
                 return Err(t.error(line, "mass_loss_mg", format!("{mass} must not be negative")));
             }
+            let p = positive(t, cp, "pressure_mpa", line, cells)?;
+            let v = positive(t, cv, "velocity_mm_s", line, cells)?;
+            // One row per condition (docs/formats.md): a condition measured
+            // again is averaged into its row (mass_loss_mg the mean,
+            // mass_loss_std_mg and repetitions), not given a second row,
+            // which would count it twice in the fit.
+            if let Some(prev) = rows
+                .iter()
+                .find(|r| r.pressure_mpa == p && r.velocity_mm_s == v)
+            {
+                return Err(t.error(
+                    line,
+                    "pressure_mpa",
+                    format!(
+                        "condition (p = {p}, v = {v}) repeats line {}: give one row per condition, \
+                         with the mean over the repetitions in mass_loss_mg (and mass_loss_std_mg, repetitions)",
+                        prev.line
+                    ),
+                ));
+            }
             rows.push(WearRow {
                 line,
-                pressure_mpa: positive(t, cp, "pressure_mpa", line, cells)?,
-                velocity_mm_s: positive(t, cv, "velocity_mm_s", line, cells)?,
+                pressure_mpa: p,
+                velocity_mm_s: v,
                 sliding_distance_mm: positive(t, cd, "sliding_distance_mm", line, cells)?,
                 mass_loss_mg: mass,
                 mass_loss_std_mg: non_negative(
@@ -280,7 +301,7 @@ impl WearTable {
             });
         }
         if rows.is_empty() {
-            return Err(t.error(1, "*", "no data rows"));
+            return Err(t.error(t.header_line, "*", "no data rows"));
         }
         Ok(WearTable {
             file: t.file.clone(),

@@ -151,8 +151,8 @@ fn photo_file(dir: &Path, stem: &str) -> Option<PathBuf> {
 }
 
 impl MassSeries {
-    /// Read and validate mass.csv: runs ≥ 1 and increasing, distances > 0,
-    /// mass ≥ 0 and not decreasing (by more than [`MASS_DECREASE_TOLERANCE_MG`]).
+    /// Read and validate mass.csv: at least one row, runs ≥ 1 and
+    /// increasing, distances > 0, mass ≥ 0 and not decreasing (by more than [`MASS_DECREASE_TOLERANCE_MG`]).
     pub fn read(path: &Path) -> Result<MassSeries> {
         let t = read_csv(path)?;
         let (cr, cd, cm) = (
@@ -214,6 +214,15 @@ impl MassSeries {
                 sliding_distance_mm: d,
                 mass_loss_mg: m,
             });
+        }
+        if rows.is_empty() {
+            return Err(t.error(
+                t.header_line,
+                "*",
+                "no data rows: a weighed series needs at least one row \
+                 (run,sliding_distance_mm,mass_loss_mg); add the weighings or delete mass.csv \
+                 (a test may have no mass series, docs/formats.md)",
+            ));
         }
         Ok(MassSeries {
             file: path.to_path_buf(),

@@ -128,8 +128,80 @@ fn strip_comment(raw: &str) -> &str {
 
 /// 1-based line of the dotted key `table.key` (or top-level `key`) in
 /// `text`; the line of its table header if the key itself is not written
-/// there; 1 if neither is found.
+/// there; 1 if neither is found. An element `table.key[i]` (0-based) of an
+/// inline array that runs over several lines is found on its own line.
 pub fn key_line(text: &str, dotted: &str) -> usize {
+    let line = key_line_of_base(text, dotted);
+    match element_index(dotted) {
+        Some(i) => element_line(text, line, i).unwrap_or(line),
+        None => line,
+    }
+}
+
+/// `i` of a key `name[i]` that ends with the index.
+fn element_index(dotted: &str) -> Option<usize> {
+    let inner = dotted.strip_suffix(']')?;
+    let (_, i) = inner.rsplit_once('[')?;
+    i.parse().ok()
+}
+
+/// The 1-based line on which element `index` (0-based) of the inline array
+/// that starts on line `line` (`key = [ ...`) is written; `None` if that
+/// line has no array or the array has fewer elements. Comments and strings
+/// are skipped; nested arrays count as one element.
+fn element_line(text: &str, line: usize, index: usize) -> Option<usize> {
+    let start: usize = text.split_inclusive('\n').take(line - 1).map(str::len).sum();
+    let rest = &text[start..];
+    let eq = rest.find('=')?;
+    let mut line_no = line;
+    let (mut depth, mut commas) = (0usize, 0usize);
+    let (mut in_comment, mut in_string) = (false, None::<char>);
+    for c in rest[eq + 1..].chars() {
+        if c == '\n' {
+            line_no += 1;
+            in_comment = false;
+            continue;
+        }
+        if in_comment {
+            continue;
+        }
+        if let Some(q) = in_string {
+            if c == q {
+                in_string = None;
+            }
+            continue;
+        }
+        match c {
+            '#' => in_comment = true,
+            '[' if depth == 0 => {
+                depth = 1;
+                continue;
+            }
+            c if depth == 0 && !c.is_whitespace() => return None,
+            _ => {}
+        }
+        if in_comment || depth == 0 {
+            continue;
+        }
+        match c {
+            '"' | '\'' => in_string = Some(c),
+            '[' => depth += 1,
+            ']' if depth == 1 => return None,
+            ']' => depth -= 1,
+            ',' if depth == 1 => {
+                commas += 1;
+                continue;
+            }
+            _ => {}
+        }
+        if depth >= 1 && commas == index && !c.is_whitespace() {
+            return Some(line_no);
+        }
+    }
+    None
+}
+
+fn key_line_of_base(text: &str, dotted: &str) -> usize {
     let base = dotted.split('[').next().unwrap_or(dotted);
     let (table, key) = base.rsplit_once('.').unwrap_or(("", base));
     let mut section = String::new();
@@ -189,5 +261,21 @@ mod tests {
         assert_eq!(key_line("a = 1\n[t]\nx = 2\n", "t.x"), 3);
         assert_eq!(key_line("a = 1\n[t]\nx = 2\n", "a"), 1);
         assert_eq!(key_line("a = 1\n[t]\n", "t.z"), 2);
+    }
+
+    /// An element of an inline array written over several lines is found on
+    /// its own line (comments and strings skipped); past the end, the key's
+    /// line.
+    #[test]
+    fn array_elements_are_found_on_their_line() {
+        let text = "[m]\ng = [1.0, 2.0,  # a, b\n     3.0,\n  4.0, 'x,y', [5, 6],\n  7.0]\n";
+        assert_eq!(key_line(text, "m.g[0]"), 2);
+        assert_eq!(key_line(text, "m.g[1]"), 2);
+        assert_eq!(key_line(text, "m.g[2]"), 3);
+        assert_eq!(key_line(text, "m.g[3]"), 4);
+        assert_eq!(key_line(text, "m.g[5]"), 4);
+        assert_eq!(key_line(text, "m.g[6]"), 5);
+        assert_eq!(key_line(text, "m.g[7]"), 2);
+        assert_eq!(key_line("[m]\ng = 3\n", "m.g[0]"), 2);
     }
 }

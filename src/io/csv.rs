@@ -12,6 +12,8 @@ pub struct CsvTable {
     pub file: PathBuf,
     /// Column names, trimmed.
     pub header: Vec<String>,
+    /// 1-based line of the header (after comment and blank lines).
+    pub header_line: usize,
     /// Rows as (1-based line number, cells).
     pub rows: Vec<(usize, Vec<String>)>,
 }
@@ -30,6 +32,7 @@ impl CsvTable {
     pub fn parse(text: &str, file: &Path) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut header: Option<Vec<String>> = None;
+        let mut header_line = 1;
         let mut rows = Vec::new();
         for (i, raw) in text.lines().enumerate() {
             let line_no = i + 1;
@@ -39,7 +42,10 @@ impl CsvTable {
             }
             let cells: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
             match &header {
-                None => header = Some(cells),
+                None => {
+                    header = Some(cells);
+                    header_line = line_no;
+                }
                 Some(h) => {
                     if cells.len() != h.len() {
                         return Err(Error::csv(
@@ -62,6 +68,7 @@ impl CsvTable {
         Ok(CsvTable {
             file: file.to_path_buf(),
             header,
+            header_line,
             rows,
         })
     }
@@ -127,6 +134,7 @@ mod tests {
     fn parses_comments_and_names_bad_line() {
         let t = CsvTable::parse("# c\nx,y\n1,2\n\n3,abc\n", Path::new("t.csv")).unwrap();
         assert_eq!(t.header, vec!["x", "y"]);
+        assert_eq!(t.header_line, 2);
         assert_eq!(t.f64_column("x").unwrap(), vec![1.0, 3.0]);
         let e = t.f64_column("y").unwrap_err().to_string();
         assert!(e.contains("t.csv:5") && e.contains("'y'"), "{e}");

@@ -107,8 +107,9 @@ pub fn run_contour(
     params: &ContourParams,
     out: &Path,
 ) -> Result<PathBuf> {
-    let run = contour_of_photo_file(photo, length_mm, params)?;
+    // the output target first: an existing file is refused before the work
     let dir = OutDir::new(out)?;
+    let run = contour_of_photo_file(photo, length_mm, params)?;
     dir.write("contour.csv", contour_csv(&run))?;
     dir.write_json("contour.json", &contour_json(&run, photo, length_mm))?;
     for (i, (name, img)) in run.output.stages.iter().enumerate() {

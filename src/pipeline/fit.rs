@@ -473,8 +473,8 @@ impl WearData {
 /// `campaign.toml` (A = length_mm x width_mm, ρ = density_g_per_mm3),
 /// `wear.csv`, and `friction.csv` for the rows without a measured μ.
 ///
-/// Only `[block]` of campaign.toml is needed here (the rig and the material
-/// are not read). Each row gives, with Δt = L / v,
+/// Only `[block]` of campaign.toml is needed here; `[rig]` is checked as
+/// every command checks it, the material is not read. Each row gives, with Δt = L / v,
 /// Ḋ_s,exp = μ p A v (Eq. 59) and V̇_w,exp = Δm / (ρ Δt) (Eq. 60). Errors
 /// name the file and line: a mass loss ≤ 0 or not a number, a sliding
 /// distance ≤ 0, a μ ≤ 0 or not a number, and a row without μ when the
@@ -494,6 +494,9 @@ pub fn read_wear_data(campaign: &Path) -> Result<WearData> {
     let length = need("block.length_mm", block.length_mm)?;
     let width = need("block.width_mm", block.width_mm)?;
     let rho = need("block.density_g_per_mm3", block.density_g_per_mm3)?;
+    // The rig is not used by the fit, but a campaign that `run` or
+    // `simulate` would refuse is refused here too.
+    CampaignFile::read_rig(campaign)?;
     let area = length * width;
     let wear = WearTable::read(&campaign.join("wear.csv"))?;
     let friction_path = campaign.join("friction.csv");

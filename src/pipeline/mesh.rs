@@ -127,9 +127,27 @@ pub fn contour_mesh(
     Ok((r.mesh, s))
 }
 
+/// `nx` and `ny` (from `--nx` / `--ny` or `[mesh]` of `--params`) within
+/// 1..=[`MAX_MESH_SEGMENTS`](crate::config::MAX_MESH_SEGMENTS), checked
+/// before any work.
+pub fn check_segments(nx: usize, ny: usize) -> Result<()> {
+    let max = crate::config::MAX_MESH_SEGMENTS;
+    if !(1..=max).contains(&nx) || !(1..=max).contains(&ny) {
+        return Err(Error::Argument {
+            name: "--nx/--ny".into(),
+            value: format!("{nx}/{ny}"),
+            reason: format!(
+                "segments per side must be in 1..={max} (elements along the contact surface / along each side)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Build the 2D mesh and its summary from the job's contour file or block.
 pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
     let (nx, ny) = (job.params.seed.nx, job.params.seed.ny);
+    check_segments(nx, ny)?;
     match (&job.contour, job.block) {
         (Some(path), None) => {
             let c = read_contour_csv(path)?;
@@ -147,13 +165,6 @@ pub fn build_mesh(job: &MeshJob) -> Result<(QuadMesh, MeshSummary)> {
                 }
             }
             mesh::plausible::check_block_size(l, h)?;
-            if !(1..=2000).contains(&nx) || !(1..=2000).contains(&ny) {
-                return Err(Error::Argument {
-                    name: "--nx/--ny".into(),
-                    value: format!("{nx}/{ny}"),
-                    reason: "segments per side must be in 1..=2000".into(),
-                });
-            }
             let (m, choice) = block_mesh(l, h, nx, ny, job.leading)?;
             let area = m.area();
             let mut s = summary("block", &m, choice);

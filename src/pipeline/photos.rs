@@ -321,9 +321,19 @@ pub const MAX_AFTER_TURN_DEG: f64 = 135.0;
 /// of the two values is wrong. The photo's value is used.
 pub const LENGTH_MISMATCH_WARN: f64 = 0.02;
 
+/// Largest |h(x)| of the photo wear profile below which the photo-derived
+/// wear is indistinguishable from none (mm): 0.005 mm is an eighth of a
+/// pixel at the samples' 25 px/mm, below the sub-pixel contour's noise
+/// (docs/photo.md); the bundled pairs wear 0.2-0.4 mm. Below it (the after
+/// photo a copy of the before photo, or a test without wear) the 0 mg is
+/// reported with a warning.
+pub const MIN_PHOTO_WEAR_MM: f64 = 0.005;
+
 /// Checks of a measured pair against the campaign's block: an error when
 /// the before block's height is off ([`crate::photo::plausible::check_height`]),
-/// warnings (returned) where the result is still usable.
+/// warnings (returned) where the result is still usable (a block length
+/// that differs from the campaign's, a wear profile below
+/// [`MIN_PHOTO_WEAR_MM`]).
 fn campaign_checks(t: &TestInputs, r: &PairResult) -> Result<Vec<String>> {
     let mut warnings = Vec::new();
     if let Some(h) = t.campaign_height_mm {
@@ -343,6 +353,22 @@ fn campaign_checks(t: &TestInputs, r: &PairResult) -> Result<Vec<String>> {
                 t.length_mm
             ));
         }
+    }
+    let max_h = r
+        .wear
+        .profile
+        .wear_mm
+        .iter()
+        .fold(0.0f64, |m, h| m.max(h.abs()));
+    if max_h < MIN_PHOTO_WEAR_MM {
+        warnings.push(format!(
+            "the wear profile's largest |h| is {max_h:.4} mm, below {MIN_PHOTO_WEAR_MM} mm: \
+             the photo-derived wear ({:.2} mg) is indistinguishable from none; \
+             check that {} is the photo after the wear test and not a copy of {}",
+            r.wear.mass_loss_mg,
+            t.after.display(),
+            t.before.display()
+        ));
     }
     Ok(warnings)
 }

@@ -526,6 +526,14 @@ pub fn run_campaign(job: &RunJob) -> Result<CampaignSummary> {
                 reason: "a mesh needs at least one element in each direction".into(),
             });
         }
+        let max = crate::config::MAX_MESH_SEGMENTS;
+        if v > max {
+            return Err(Error::Argument {
+                name: name.into(),
+                value: v.to_string(),
+                reason: format!("a mesh may have at most {max} elements in each direction"),
+            });
+        }
     }
     crate::io::check_target(&job.out)?;
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;

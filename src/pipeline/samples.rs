@@ -266,8 +266,9 @@ pub fn campaign_files(c: &CampaignSpec) -> Result<(Files, Vec<CaseReport>)> {
 /// Write a whole campaign folder (see [`campaign_files`]); PNGs use the
 /// best compression, so the bundled samples stay small.
 pub fn write_campaign(out: &Path, c: &CampaignSpec) -> Result<Vec<CaseReport>> {
-    let (files, reports) = campaign_files(c)?;
+    // the output target first: an existing file is refused before the work
     let dir = OutDir::new(out)?;
+    let (files, reports) = campaign_files(c)?;
     files.write(&dir, true)?;
     dir.commit()?;
     Ok(reports)
