@@ -4,9 +4,6 @@
 use crate::error::Result;
 use std::path::PathBuf;
 
-/// The bundled campaign, relative to the repository root.
-const BUNDLED: &str = "samples/lab-a";
-
 /// Arguments of `treadwear demo`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -29,23 +26,7 @@ pub struct Args {
 
 /// Run `treadwear demo`: `treadwear run CAMPAIGN --out DIR` with the defaults.
 pub fn run(args: &Args) -> Result<()> {
-    // The bundled sample is found from any folder: the default relative
-    // path, else the same path in the clone this program was built from.
-    let mut campaign = args.campaign.clone();
-    if !campaign.is_dir() && campaign == std::path::Path::new(BUNDLED) {
-        let in_clone = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(BUNDLED);
-        if in_clone.is_dir() {
-            campaign = in_clone;
-        } else {
-            return Err(crate::error::Error::config(
-                &campaign,
-                format!(
-                    "the bundled sample campaign is not here nor at {} (run from the repository root, or give --campaign DIR)",
-                    in_clone.display()
-                ),
-            ));
-        }
-    }
+    let campaign = super::bundled_or(&args.campaign)?;
     let run = super::run::Args {
         campaign,
         test: args.test.clone(),

@@ -15,12 +15,12 @@ use std::path::PathBuf;
 pub enum What {
     /// Yeoh C10, C20, C30 from homogeneous tests (Eq. 20-32).
     #[command(
-        after_help = "Example:\n  treadwear fit yeoh homogeneous.csv --modes uniaxial,pure_shear --out out/fit\n\nhomogeneous.csv:\n  mode,stretch,nominal_stress_mpa\n  uniaxial,1.5,0.40\n  pure_shear,1.3,0.35"
+        after_help = "Example:\n  treadwear fit yeoh samples/treloar-1944.csv --out out/fit\n  treadwear fit yeoh samples/treloar-1944.csv --modes uniaxial --out out/fit-uniaxial\n\nThe data (Treloar 1944, in the repository):\n  mode,stretch,nominal_stress_mpa\n  uniaxial,1.020,0.02550\n  equibiaxial,1.030,0.09316"
     )]
     Yeoh(YeohArgs),
     /// Prony series from a storage/loss master curve (Eq. 33-39).
     #[command(
-        after_help = "Example:\n  treadwear fit prony master.csv --material samples/lab-a/material.toml --out out/fit\n  treadwear fit prony master.csv --c10 0.58 --branches 10\n\nmaster.csv:\n  frequency_hz,storage_mpa,loss_mpa\n  0.001,2.71,0.16"
+        after_help = "Example:\n  treadwear fit prony samples/master_table2_noise2.csv --material samples/lab-a/material.toml --out out/fit\n  treadwear fit prony samples/master_table2_noise2.csv --c10 0.58 --branches 10 --out out/fit10\n\nThe data (Table 2 with 2 % noise, `treadwear bench material --write-master DIR`):\n  frequency_hz,storage_mpa,loss_mpa\n  1e-3,7.5168,1.8405"
     )]
     Prony(PronyArgs),
     /// Wear law k_w, a_w from a campaign's wear.csv (Eq. 59-62, Table 3).

@@ -64,21 +64,23 @@ pub enum Command {
     Mesh(mesh::Args),
     /// Parameter identification (Yeoh, Prony series).
     #[command(
-        after_help = "Example:\n  treadwear fit wear samples/lab-a\n  treadwear fit prony master.csv --material samples/lab-a/material.toml"
+        after_help = "Example:\n  treadwear fit wear samples/lab-a\n  treadwear fit prony samples/master_table2_noise2.csv --material samples/lab-a/material.toml --out out/fit"
     )]
     Fit(Choice<fit::What>),
     /// Finite element simulation of the five test steps.
     #[command(
-        after_help = "Example:\n  treadwear simulate --block 30x11.245 --campaign samples/lab-a --pressure 1.2 --velocity 100 --out out/simulate\n  treadwear simulate --mesh out/mesh/mesh.inp --mu 0.9 --pressure 0.8 --velocity 10 --steps contact,loading --out out/sim2"
+        after_help = "Example:\n  treadwear mesh out/contour/contour.csv --nx 32 --ny 8 --out out/mesh\n  treadwear simulate --mesh out/mesh/mesh.inp --campaign samples/lab-a --pressure 1.2 --velocity 100 --out out/simulate\n  treadwear simulate --block 30x11.245 --mu 0.9 --pressure 0.8 --velocity 10 --steps contact,loading --out out/sim2\n\nThe unworn --block folds at its leading corner early in the sand-paper step (as the paper's model does, docs/fe.md): run its first steps, or mesh a photo contour."
     )]
     Simulate(simulate::Args),
     /// The multi-run wear test of one test folder (re-meshing or adaptive meshing).
     #[command(
-        after_help = "Example:\n  treadwear mesh --block 30x11.245 --nx 32 --ny 8 --out out/mesh\n  treadwear wear --mesh out/mesh/mesh.inp --campaign samples/lab-a --test p1.2-v100 --runs 2 --out out/wear"
+        after_help = "Example:\n  treadwear contour samples/lab-a/tests/p1.2-v100/before.png --length-mm 30 --out out/contour\n  treadwear mesh out/contour/contour.csv --nx 32 --ny 8 --out out/mesh\n  treadwear wear --mesh out/mesh/mesh.inp --campaign samples/lab-a --test p1.2-v100 --runs 2 --out out/wear\n\nThe mesh is that of the test's before photo: an unworn --block mesh folds at its leading corner in the sand-paper step (docs/fe.md)."
     )]
     Wear(wear::Args),
     /// Close the loop on a campaign: residual -> effect the law lacks -> extended law, error before and after.
-    #[command(after_help = "Example:\n  treadwear loop samples/lab-a --out out/loop")]
+    #[command(
+        after_help = "Example:\n  treadwear loop samples/lab-a --campaign-only --out out/loop\n  treadwear loop samples/lab-a --out out/loop-tests"
+    )]
     Loop(loop_cmd::Args),
     /// Benchmarks that print accuracy, speed and memory figures.
     #[command(after_help = "Example:\n  treadwear bench mesh\n  treadwear bench loop --seeds 20")]
@@ -119,6 +121,31 @@ impl ParamsArg {
 pub const BLOCK_MAX_MM: f64 = 1000.0;
 /// Smallest block side `--block` accepts, mm.
 pub const BLOCK_MIN_MM: f64 = 0.01;
+
+/// The bundled campaign, relative to the repository root (the default
+/// `--campaign` of `demo` and `samples experiment`).
+pub const BUNDLED: &str = "samples/lab-a";
+
+/// `campaign`, or, when it is the default [`BUNDLED`] path and not a folder
+/// here, the bundled sample in the clone this program was built from: the
+/// default works from any folder.
+pub fn bundled_or(campaign: &std::path::Path) -> crate::error::Result<std::path::PathBuf> {
+    if campaign.is_dir() || campaign != std::path::Path::new(BUNDLED) {
+        return Ok(campaign.to_path_buf());
+    }
+    let in_clone = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(BUNDLED);
+    if in_clone.is_dir() {
+        Ok(in_clone)
+    } else {
+        Err(crate::error::Error::config(
+            campaign,
+            format!(
+                "the bundled sample campaign is not here nor at {} (run from the repository root, or give --campaign DIR)",
+                in_clone.display()
+            ),
+        ))
+    }
+}
 
 /// Parse `--block LENGTHxHEIGHT` (mm; `x` or `X`, spaces allowed), the one
 /// parser of `mesh --block` and `simulate --block`: both sides finite and in

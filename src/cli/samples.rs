@@ -137,7 +137,8 @@ pub fn run(args: &Args) -> Result<()> {
 /// Run `treadwear samples experiment`: one line per test with the truth
 /// law, the simulated and the photo-area mass loss.
 fn run_experiment(a: &ExperimentArgs) -> Result<()> {
-    let mut job = samples::ExperimentJob::new(&a.campaign, &a.out);
+    let campaign = super::bundled_or(&a.campaign)?;
+    let mut job = samples::ExperimentJob::new(&campaign, &a.out);
     job.tests = a.test.clone();
     job.runs = a.runs;
     job.mesh_on = a.mesh_on;

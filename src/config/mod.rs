@@ -27,8 +27,8 @@ pub use campaign::{Block, BlockKeys, Campaign, CampaignFile, Rig};
 pub use error::ConfigError;
 pub use material::{prony_toml, yeoh_toml, MaterialFile, YeohParams};
 pub use params::{
-    parse_friction, read_wear_law, MAX_MESH_SEGMENTS, ExtensionTable, MeshTable, MethodName, PhotoTable, SolverTable,
-    StageParams, WearBasis, WearLawTable,
+    parse_friction, read_wear_law, ExtensionTable, MeshTable, MethodName, PhotoTable, SolverTable,
+    StageParams, WearBasis, WearLawTable, MAX_MESH_SEGMENTS,
 };
 pub use tables::{FrictionRow, FrictionTable, WearRow, WearTable};
 pub use test_case::{MassRow, MassSeries, PhotoHints, TestCase};

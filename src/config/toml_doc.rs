@@ -150,7 +150,11 @@ fn element_index(dotted: &str) -> Option<usize> {
 /// line has no array or the array has fewer elements. Comments and strings
 /// are skipped; nested arrays count as one element.
 fn element_line(text: &str, line: usize, index: usize) -> Option<usize> {
-    let start: usize = text.split_inclusive('\n').take(line - 1).map(str::len).sum();
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line - 1)
+        .map(str::len)
+        .sum();
     let rest = &text[start..];
     let eq = rest.find('=')?;
     let mut line_no = line;
