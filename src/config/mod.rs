@@ -28,7 +28,7 @@ pub use error::ConfigError;
 pub use material::{prony_toml, yeoh_toml, MaterialFile, YeohParams};
 pub use params::{
     parse_friction, read_wear_law, ExtensionTable, MeshTable, MethodName, PhotoTable, SolverTable,
-    StageParams, WearBasis, WearLawTable,
+    StageParams, WearBasis, WearLawTable, MAX_MESH_SEGMENTS,
 };
 pub use tables::{FrictionRow, FrictionTable, WearRow, WearTable};
 pub use test_case::{MassRow, MassSeries, PhotoHints, TestCase};
