@@ -38,13 +38,14 @@ pub fn gaussian(img: &GrayF32, sigma: f32) -> GrayF32 {
             let x = (i as i64 - r as i64).clamp(0, wu as i64 - 1) as usize;
             *v = row[x];
         }
+        // Tap-major order (each output still sums its taps in the order
+        // j = 0, 1, ..., so the result is the same to the bit), which lets
+        // the inner loop run over contiguous pixels.
         let o = &mut tmp[y * wu..(y + 1) * wu];
-        for (x, ov) in o.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for (j, &kv) in k.iter().enumerate() {
-                s += kv * line[x + j];
+        for (j, &kv) in k.iter().enumerate() {
+            for (ov, &v) in o.iter_mut().zip(&line[j..j + wu]) {
+                *ov += kv * v;
             }
-            *ov = s;
         }
     }
     // Vertical pass: accumulate whole rows (cache friendly).

@@ -144,22 +144,66 @@ pub(crate) fn to_gray_image(m: &[bool], w: u32, h: u32) -> GrayImage {
         .expect("size matches")
 }
 
+/// Scanline (span) flood fill, 4-connected, on a `w x h` grid: from each
+/// seed, every pixel reachable through pixels with `joins` true that are
+/// not yet `reached` is marked in `reached`. The same set as
+/// [`grow_region`] with [`Connectivity::Four`] (a connected set does not
+/// depend on the visiting order), with one stack entry per run of a row
+/// instead of one per pixel (Heckbert 1990, "A seed fill algorithm",
+/// Graphics Gems I): the fills of a block region run several times faster.
+pub(crate) fn span_fill(
+    w: usize,
+    h: usize,
+    reached: &mut [bool],
+    seeds: impl IntoIterator<Item = usize>,
+    joins: impl Fn(usize) -> bool,
+) {
+    debug_assert_eq!(reached.len(), w * h);
+    let mut stack: Vec<usize> = Vec::new();
+    let open = |reached: &[bool], i: usize| !reached[i] && joins(i);
+    for s in seeds {
+        stack.push(s);
+        while let Some(i) = stack.pop() {
+            if !open(reached, i) {
+                continue;
+            }
+            let row = i - i % w;
+            let (mut l, mut r) = (i, i);
+            while l > row && open(reached, l - 1) {
+                l -= 1;
+            }
+            while r + 1 < row + w && open(reached, r + 1) {
+                r += 1;
+            }
+            reached[l..=r].iter_mut().for_each(|v| *v = true);
+            let y = row / w;
+            for ny in [y.wrapping_sub(1), y + 1] {
+                if ny >= h {
+                    continue;
+                }
+                let off = ny * w;
+                let mut inside = false;
+                for j in l + off - row..=r + off - row {
+                    let o = open(reached, j);
+                    if o && !inside {
+                        stack.push(j);
+                    }
+                    inside = o;
+                }
+            }
+        }
+    }
+}
+
 /// [`fill_holes`] in place on a boolean mask.
 pub(crate) fn fill_holes_bool(m: &mut [bool], w: usize, h: usize) {
     let mut reached = vec![false; w * h];
     let border = (0..w)
         .flat_map(|c| [c, (h - 1) * w + c])
         .chain((0..h).flat_map(|r| [r * w, r * w + w - 1]))
-        .filter(|&i| !m[i]);
-    grow_region(
-        w,
-        h,
-        Connectivity::Four,
-        &mut reached,
-        border,
-        |j| !m[j],
-        |_| {},
-    );
+        .filter(|&i| !m[i])
+        .collect::<Vec<_>>();
+    span_fill(w, h, &mut reached, border, |j| !m[j]);
     for (v, &rch) in m.iter_mut().zip(&reached) {
         if !rch {
             *v = true;
@@ -172,15 +216,7 @@ pub(crate) fn fill_holes_bool(m: &mut [bool], w: usize, h: usize) {
 pub(crate) fn keep_component(m: &mut [bool], w: usize, h: usize, seed: usize) {
     let mut keep = vec![false; w * h];
     if m[seed] {
-        grow_region(
-            w,
-            h,
-            Connectivity::Four,
-            &mut keep,
-            [seed],
-            |j| m[j],
-            |_| {},
-        );
+        span_fill(w, h, &mut keep, [seed], |j| m[j]);
     }
     m.copy_from_slice(&keep);
 }
@@ -189,11 +225,49 @@ pub(crate) fn keep_component(m: &mut [bool], w: usize, h: usize, seed: usize) {
 /// `lo > hi` when the mask is empty.
 pub(crate) fn column_span(mask: &[bool], w: usize) -> (usize, usize) {
     let (mut lo, mut hi) = (usize::MAX, 0usize);
-    for (i, &v) in mask.iter().enumerate() {
-        if v {
-            lo = lo.min(i % w);
-            hi = hi.max(i % w);
+    for row in mask.chunks_exact(w) {
+        if let Some(a) = row.iter().position(|&v| v) {
+            lo = lo.min(a);
+            hi = hi.max(row.iter().rposition(|&v| v).unwrap_or(a));
         }
     }
     (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The span fill reaches exactly the set of the pixel-by-pixel region
+    /// growth, on a mask with holes, bays and diagonal contacts (a
+    /// deterministic pseudo-random mask of 40 % density).
+    #[test]
+    fn span_fill_equals_region_growth() {
+        let (w, h) = (53usize, 37usize);
+        let mut x = 12345u64;
+        let mask: Vec<bool> = (0..w * h)
+            .map(|_| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (x >> 33) % 10 < 6
+            })
+            .collect();
+        for seed in [0usize, 7 * w + 11, w * h - 1, 20 * w + 30] {
+            let mut a = vec![false; w * h];
+            let mut b = vec![false; w * h];
+            grow_region(w, h, Connectivity::Four, &mut a, [seed], |j| mask[j], |_| {});
+            span_fill(w, h, &mut b, [seed], |j| mask[j]);
+            assert_eq!(a, b, "seed {seed}");
+            assert!(a.iter().filter(|&&v| v).count() > 0 || !mask[seed]);
+        }
+        let mut m = mask.clone();
+        fill_holes_bool(&mut m, w, h);
+        let mut reached = vec![false; w * h];
+        let border: Vec<usize> = (0..w * h)
+            .filter(|&i| (i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1) && !mask[i])
+            .collect();
+        grow_region(w, h, Connectivity::Four, &mut reached, border, |j| !mask[j], |_| {});
+        let expect: Vec<bool> = reached.iter().map(|&r| !r).collect();
+        assert_eq!(m, expect);
+        assert_eq!(column_span(&mask, w), (0, w - 1));
+    }
 }

@@ -60,26 +60,39 @@ pub struct BlockDetection {
     pub coarse_mask: GrayImage,
 }
 
-/// Box-average the luma of `img` by `f` x `f` blocks.
+/// Box-average the luma of `img` by `f` x `f` blocks (Rec. 709 weights of
+/// [`crate::photo::luma`]). The channels are summed as integers per block
+/// (exact) and weighted once per block: one pass over the photo without a
+/// division or float conversion per pixel.
 fn downsample(img: &RgbImage, f: u32) -> GrayF32 {
     let (w, h) = img.dimensions();
     let (cw, ch) = (w.div_ceil(f), h.div_ceil(f));
-    let mut sum = vec![0f32; (cw * ch) as usize];
-    let mut cnt = vec![0u32; (cw * ch) as usize];
+    let (fu, wu, cwu) = (f as usize, w as usize, cw as usize);
+    let mut sum = vec![[0u32; 3]; cwu * ch as usize];
     let raw = img.as_raw();
-    for y in 0..h {
-        let base = ((y / f) * cw) as usize;
-        let row = &raw[(y * w * 3) as usize..((y + 1) * w * 3) as usize];
-        for (x, p) in row.chunks_exact(3).enumerate() {
-            let i = base + x / f as usize;
-            sum[i] += 0.2125 * p[0] as f32 + 0.7154 * p[1] as f32 + 0.0721 * p[2] as f32;
-            cnt[i] += 1;
+    for (y, row) in raw.chunks_exact(3 * wu).enumerate() {
+        let cells = &mut sum[(y / fu) * cwu..(y / fu + 1) * cwu];
+        for (cell, px) in cells.iter_mut().zip(row.chunks(3 * fu)) {
+            let (mut r, mut g, mut b) = (0u32, 0u32, 0u32);
+            for p in px.chunks_exact(3) {
+                r += p[0] as u32;
+                g += p[1] as u32;
+                b += p[2] as u32;
+            }
+            cell[0] += r;
+            cell[1] += g;
+            cell[2] += b;
         }
     }
     let data = sum
         .iter()
-        .zip(&cnt)
-        .map(|(s, &n)| s / (255.0 * n.max(1) as f32))
+        .enumerate()
+        .map(|(i, s)| {
+            let (cx, cy) = ((i % cwu) as u32, (i / cwu) as u32);
+            let n = ((w - cx * f).min(f) * (h - cy * f).min(f)).max(1) as f64;
+            ((0.2125 * s[0] as f64 + 0.7154 * s[1] as f64 + 0.0721 * s[2] as f64) / (255.0 * n))
+                as f32
+        })
         .collect();
     GrayF32::from_raw(cw, ch, data).expect("size matches")
 }

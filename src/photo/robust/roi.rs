@@ -78,12 +78,13 @@ impl Roi {
     pub fn mask_bbox(&self, mask: &[bool]) -> [u32; 4] {
         let rwu = self.w as usize;
         let mut mb = [u32::MAX, u32::MAX, 0, 0];
-        for (i, &v) in mask.iter().enumerate() {
-            if v {
-                let (c, r) = ((i % rwu) as u32 + self.x0, (i / rwu) as u32 + self.y0);
-                mb[0] = mb[0].min(c);
+        for (r, row) in mask.chunks_exact(rwu).enumerate() {
+            if let (Some(a), Some(b)) = (row.iter().position(|&v| v), row.iter().rposition(|&v| v))
+            {
+                let r = r as u32 + self.y0;
+                mb[0] = mb[0].min(a as u32 + self.x0);
                 mb[1] = mb[1].min(r);
-                mb[2] = mb[2].max(c);
+                mb[2] = mb[2].max(b as u32 + self.x0);
                 mb[3] = mb[3].max(r);
             }
         }

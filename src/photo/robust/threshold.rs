@@ -194,14 +194,15 @@ impl ThresholdField {
         let mut region = vec![false; rwu * rhu];
         for r in 0..rhu {
             let mut c = 0;
+            let mut ta = self.at(0.0, r as f64);
             while c < rwu {
                 let c_end = (c + step).min(rwu);
-                let (ta, tb) = (self.at(c as f64, r as f64), self.at(c_end as f64, r as f64));
+                let tb = self.at(c_end as f64, r as f64);
                 for k in c..c_end {
                     let tt = ta + (tb - ta) * ((k - c) as f32 / step as f32);
                     region[r * rwu + k] = sv[r * rwu + k] < tt;
                 }
-                c = c_end;
+                (c, ta) = (c_end, tb);
             }
         }
         region
