@@ -40,7 +40,7 @@ fn contour_of_a_generated_photo_writes_csv_json_and_stage_images() {
     s.render().save(&photo).unwrap();
     let out = d.join("out");
     let length_mm = 12.0;
-    let (code, err) = contour(&photo, &["--length-mm", "12"], &out);
+    let (code, err) = contour(&photo, &["--length-mm", "12", "--debug-images"], &out);
     assert_eq!(code, 0, "{err}");
     let csv = std::fs::read_to_string(out.join("contour.csv")).unwrap();
     let mut lines = csv.lines();
@@ -89,6 +89,11 @@ fn contour_of_a_generated_photo_writes_csv_json_and_stage_images() {
     );
     assert!((json["top_y_px"].as_f64().unwrap() - s.top).abs() < 0.25);
     assert_eq!(json["method"], "robust");
+    // Stated standard error of the bottom (edge noise, Eq. (1) of
+    // robust/edge_se.rs): for noise 0.015 on a contrast of ~0.6 a few
+    // hundredths of a pixel, i.e. positive and well below 0.1 px.
+    let se_mm = json["bottom_rms_se_mm"].as_f64().unwrap();
+    assert!(se_mm > 0.0 && se_mm * ppm < 0.1, "bottom_rms_se_mm {se_mm}");
     assert!(json["stage_wall_s"].as_object().unwrap().len() >= 5);
     let stages: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
@@ -96,6 +101,19 @@ fn contour_of_a_generated_photo_writes_csv_json_and_stage_images() {
         .filter(|n| n.starts_with("stage_") && n.ends_with(".png"))
         .collect();
     assert_eq!(stages.len(), 5, "{stages:?}");
+    // Without --debug-images: the same contour, no stage images.
+    let out_plain = d.join("out-plain");
+    let (code, err) = contour(&photo, &["--length-mm", "12"], &out_plain);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out_plain.join("contour.csv")).unwrap(),
+        csv
+    );
+    let pngs = std::fs::read_dir(&out_plain)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension() == Some("png".as_ref()))
+        .count();
+    assert_eq!(pngs, 0);
     // The paper chain runs too (whatever its accuracy) and names itself.
     let out2 = d.join("out-paper");
     let (code, err) = contour(

@@ -110,7 +110,25 @@ fn check_folder(name: &str, mass_tol_pct: f64) {
     assert!((area * 20.0 * 1.12e-3 * 1000.0 - m).abs() < 1e-9 * m);
 
     // Wear profile against the true contours on the same grid.
-    let prof = read_xy(&out.join("wear_profile.csv"), "x_mm,wear_mm");
+    // The stated standard errors (docs/photo.md, "Uncertainty"): positive,
+    // and small against the figures they qualify (edge noise of a clean
+    // 25 px/mm photo: well under a micrometre per point).
+    let se = r["mass_loss_se_mg"].as_f64().unwrap();
+    assert!(
+        se > 0.0 && se < 0.05 * m,
+        "{name}: mass loss se {se} mg of {m} mg"
+    );
+    let prof = read_xy(&out.join("wear_profile.csv"), "x_mm,wear_mm,wear_se_mm");
+    let se_col: Vec<f64> = std::fs::read_to_string(out.join("wear_profile.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        se_col.iter().all(|&v| v > 0.0 && v < 0.01),
+        "{name}: wear_se_mm outside (0, 0.01) mm"
+    );
     let xs: Vec<f64> = prof.iter().map(|p| p[0]).collect();
     let yb = bottom_curve(&points(&truth["before_contour_mm"]), &xs);
     let ya = bottom_curve(&points(&truth["after_contour_mm"]), &xs);

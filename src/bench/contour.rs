@@ -25,7 +25,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Contour;
-use crate::photo::{contour_from_photo, contour_in_mm, ContourParams, Method};
+use crate::photo::{contour_from_photo, contour_in_mm, level_contour, ContourParams, Method, Z95};
 use crate::synth::transform::{apply, mat_inv};
 use crate::synth::{cases, render_pair, CaseSet, Truth};
 use std::path::PathBuf;
@@ -58,6 +58,13 @@ pub struct ContourErrors {
     pub area_err_mm2: f64,
     /// Truth area, mm^2.
     pub area_mm2: f64,
+    /// RMS of the stated standard errors of the bottom points, mm (NaN
+    /// without estimates).
+    pub stated_rms_mm: f64,
+    /// Bottom points with a stated standard error, and how many of them lie
+    /// within their 95 % interval (distance <= 1.96 se) of the truth.
+    pub with_se: usize,
+    pub covered: usize,
 }
 
 /// Shift a polyline so that its leftmost point has x = 0.
@@ -81,6 +88,19 @@ fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
 /// counter-clockwise, same frame, mm); see the module documentation for the
 /// definition of the bottom part.
 pub fn contour_errors(measured: &Contour, truth: &Contour) -> ContourErrors {
+    contour_errors_se(measured, truth, None)
+}
+
+/// [`contour_errors`] with the stated standard error of each measured
+/// point, mm (`se_mm[k]` for `measured.points[k]`): also the coverage of
+/// the 95 % intervals on the bottom.
+pub fn contour_errors_se(
+    measured: &Contour,
+    truth: &Contour,
+    se_mm: Option<&[f64]>,
+) -> ContourErrors {
+    let se_mm = se_mm.filter(|s| s.len() == measured.points.len());
+    let (mut ss_se, mut with_se, mut covered) = (0.0, 0usize, 0usize);
     let t = &truth.points;
     let n = t.len();
     let ymin = t.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
@@ -100,7 +120,7 @@ pub fn contour_errors(measured: &Contour, truth: &Contour) -> ContourErrors {
         }
     }
     let (mut ss, mut mx, mut cnt) = (0.0, 0f64, 0usize);
-    for p in &measured.points {
+    for (pi, p) in measured.points.iter().enumerate() {
         if p[1] >= ymid {
             continue;
         }
@@ -129,6 +149,11 @@ pub fn contour_errors(measured: &Contour, truth: &Contour) -> ContourErrors {
             ss += best.0 * best.0;
             mx = mx.max(best.0);
             cnt += 1;
+            if let Some(se) = se_mm.map(|v| v[pi]).filter(|v| v.is_finite()) {
+                ss_se += se * se;
+                with_se += 1;
+                covered += (best.0 <= Z95 * se) as usize;
+            }
         }
     }
     ContourErrors {
@@ -141,6 +166,13 @@ pub fn contour_errors(measured: &Contour, truth: &Contour) -> ContourErrors {
         bottom_points: cnt,
         area_err_mm2: measured.area() - truth.area(),
         area_mm2: truth.area(),
+        stated_rms_mm: if with_se > 0 {
+            (ss_se / with_se as f64).sqrt()
+        } else {
+            f64::NAN
+        },
+        with_se,
+        covered,
     }
 }
 
@@ -203,25 +235,90 @@ pub fn measure_photo(
     let measured = if which == 0 {
         let len = truth.length_mm;
         match contour_in_mm(&out, len) {
-            Ok(s) => Ok(s.contour),
+            Ok(s) => {
+                // The scaling may cut small loops (points leave, crossings
+                // join): each kept point takes the standard error of the
+                // pixel point it was mapped from (bit for bit).
+                let lev = level_contour(&out.pixel, out.top_y_px, out.top_col_px, out.top_slope);
+                let key = |q: [f64; 2]| (q[0].to_bits(), q[1].to_bits());
+                let by_point: std::collections::HashMap<(u64, u64), f64> = lev
+                    .points
+                    .iter()
+                    .zip(&out.edge_se_px)
+                    .map(|(p, &se)| {
+                        let q = [
+                            (p[0] - s.x0_px) / s.px_per_mm,
+                            (s.top_y_px - p[1]) / s.px_per_mm,
+                        ];
+                        (key(q), se)
+                    })
+                    .collect();
+                let se_px: Vec<f64> = s
+                    .contour
+                    .points
+                    .iter()
+                    .map(|&q| by_point.get(&key(q)).copied().unwrap_or(f64::NAN))
+                    .collect();
+                Ok((s.contour, s.px_per_mm, se_px))
+            }
             Err(e) => Err(e.to_string()),
         }
     } else {
         match mat_inv(&truth.block_to_after_px) {
             Some(inv) => {
                 let mm: Vec<[f64; 2]> = out.pixel.points.iter().map(|&p| apply(&inv, p)).collect();
-                Ok(Contour::new(from_leftmost(&mm)))
+                let m = &truth.block_to_after_px;
+                let ppm = (m[0][0] * m[0][0] + m[1][0] * m[1][0]).sqrt();
+                let mut se_px = out.edge_se_px.clone();
+                if crate::polygon::signed_area(&mm) < 0.0 {
+                    se_px.reverse();
+                }
+                Ok((Contour::new(from_leftmost(&mm)), ppm, se_px))
             }
             None => Err("singular camera transform".to_string()),
         }
     };
     PhotoResult {
-        errors: measured.map(|m| contour_errors(&m, &truth_c)),
+        errors: measured.map(|(m, ppm, se_px)| {
+            let se: Vec<f64> = if out.edge_se_px.is_empty() {
+                Vec::new()
+            } else {
+                se_px.iter().map(|v| v / ppm).collect()
+            };
+            contour_errors_se(&m, &truth_c, (!se.is_empty()).then_some(se.as_slice()))
+        }),
         top_err_px: out.top_y_px - truth.top_y_px[which],
         stage_wall_s: out.stage_wall_s,
         total_s,
         cpu_s,
     }
+}
+
+/// CPU time of what the chain's figure leaves out, s: decoding the photo
+/// from a PNG (encoded here in memory, as `treadwear contour` reads it),
+/// and the extra time of the debug images (`--debug-images`: the robust
+/// chain with them minus without).
+fn side_costs(img: &image::RgbImage) -> (Option<f64>, Option<f64>) {
+    let cpu = crate::pipeline::photos::thread_cpu_s;
+    let decode = crate::io::png_bytes(img, false).ok().and_then(|bytes| {
+        let c0 = cpu();
+        let ok = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .map(|d| d.to_rgb8())
+            .is_ok();
+        c0.zip(cpu()).filter(|_| ok).map(|(a, b)| b - a)
+    });
+    let params = |debug_images| ContourParams {
+        debug_images,
+        ..ContourParams::default()
+    };
+    let run = |p: &ContourParams| {
+        let c0 = cpu();
+        let ok = contour_from_photo(img, p).is_ok();
+        c0.zip(cpu()).filter(|_| ok).map(|(a, b)| b - a)
+    };
+    let plain = run(&params(false));
+    let with = run(&params(true));
+    (decode, with.zip(plain).map(|(a, b)| a - b))
 }
 
 fn load_cases(
@@ -268,7 +365,7 @@ pub fn run(args: &Args) -> Result<()> {
     println!("# before: pipeline frame (scale from the walls' extreme points, top detected by robust / given to paper);");
     println!("# after: true camera transform to the block frame. bottom = points below mid-height facing down > 45 deg.");
     println!(
-        "{:<18} {:<6} {:<6} {:>5} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8} {:>8}",
+        "{:<18} {:<6} {:<6} {:>5} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8} {:>8} {:>9} {:>7}",
         "case",
         "photo",
         "method",
@@ -279,8 +376,12 @@ pub fn run(args: &Args) -> Result<()> {
         "area_%",
         "top_px",
         "total_s",
-        "peakMiB"
+        "peakMiB",
+        "se_mm",
+        "cov95_%"
     );
+    let (mut all_with, mut all_cov) = (0usize, 0usize);
+    let mut photo_cov = Vec::new();
     let mut robust_rms = Vec::new();
     let mut robust_8mp = Vec::new();
     let mut stage_lines = Vec::new();
@@ -296,8 +397,14 @@ pub fn run(args: &Args) -> Result<()> {
                 let mem = crate::bench::peak_memory_mib().unwrap_or(f64::NAN);
                 match &r.errors {
                     Ok(e) => {
+                        let cov = 100.0 * e.covered as f64 / e.with_se.max(1) as f64;
+                        let (se_s, cov_s) = if e.with_se > 0 {
+                            (format!("{:.5}", e.stated_rms_mm), format!("{cov:.1}"))
+                        } else {
+                            ("-".to_string(), "-".to_string())
+                        };
                         println!(
-                            "{:<18} {:<6} {:<6} {:>5.0} {:>9.5} {:>9.5} {:>10.4} {:>7.3} {:>8.3} {:>8.3} {:>8.0}",
+                            "{:<18} {:<6} {:<6} {:>5.0} {:>9.5} {:>9.5} {:>10.4} {:>7.3} {:>8.3} {:>8.3} {:>8.0} {:>9} {:>7}",
                             name,
                             photo,
                             method.name(),
@@ -308,10 +415,17 @@ pub fn run(args: &Args) -> Result<()> {
                             100.0 * e.area_err_mm2 / e.area_mm2,
                             r.top_err_px,
                             r.total_s,
-                            mem
+                            mem,
+                            se_s,
+                            cov_s
                         );
                         if method == Method::Robust {
                             robust_rms.push(e.bottom_rms_mm);
+                            all_with += e.with_se;
+                            all_cov += e.covered;
+                            if e.with_se > 0 {
+                                photo_cov.push((format!("{name} {photo}"), cov));
+                            }
                         }
                     }
                     Err(msg) => {
@@ -337,7 +451,16 @@ pub fn run(args: &Args) -> Result<()> {
                 }
                 let mp = (img.width() as f64 * img.height() as f64) / 1e6;
                 if method == Method::Robust && mp > 7.5 {
-                    robust_8mp.push((name.to_string(), photo, mp, r.total_s, r.cpu_s));
+                    let (decode, debug) = side_costs(img);
+                    robust_8mp.push((
+                        name.to_string(),
+                        photo,
+                        mp,
+                        r.total_s,
+                        r.cpu_s,
+                        decode,
+                        debug,
+                    ));
                 }
                 stage_lines.push(format!(
                     "{:<18} {:<6} {:<6} {}",
@@ -391,9 +514,33 @@ pub fn run(args: &Args) -> Result<()> {
         median,
         worst
     );
-    for (name, photo, mp, s, cpu) in &robust_8mp {
-        let cpu = cpu.map_or("-".to_string(), |c| format!("{c:.3}"));
-        println!("robust: {name} {photo} ({mp:.1} MP): whole chain {s:.3} s wall, {cpu} s CPU (acceptance <= 0.5 s per 8 MP)");
+    if all_with > 0 {
+        photo_cov.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let within = photo_cov
+            .iter()
+            .filter(|c| (90.0..=98.0).contains(&c.1))
+            .count();
+        println!(
+            "robust: coverage of the 95 % intervals of the bottom points: {:.1} % of {} points over {} photos; per photo {:.1} % ({}) to {:.1} % ({}), {} of {} photos within 90-98 % (target 90-98 %)",
+            100.0 * all_cov as f64 / all_with as f64,
+            all_with,
+            photo_cov.len(),
+            photo_cov[0].1,
+            photo_cov[0].0,
+            photo_cov[photo_cov.len() - 1].1,
+            photo_cov[photo_cov.len() - 1].0,
+            within,
+            photo_cov.len()
+        );
+    }
+    for (name, photo, mp, s, cpu, decode, debug) in &robust_8mp {
+        let f = |c: &Option<f64>| c.map_or("-".to_string(), |c| format!("{c:.3}"));
+        println!(
+            "robust: {name} {photo} ({mp:.1} MP): whole chain {s:.3} s wall, {} s CPU (acceptance <= 0.1 s per 8.6 MP); not in it: PNG decoding {} s CPU, debug images {} s CPU",
+            f(cpu),
+            f(decode),
+            f(debug)
+        );
     }
     if let Some(m) = crate::bench::peak_memory_mib() {
         println!("peak memory: {m:.0} MiB");

@@ -27,6 +27,7 @@ use crate::error::{Error, Result};
 use crate::io::png_bytes;
 use crate::io::OutDir;
 use crate::photo::align::{rms_map_difference, Backend};
+use crate::photo::Z95;
 use crate::pipeline::photos::{photos_command, thread_cpu_s, CommandParams};
 use std::time::Instant;
 
@@ -85,6 +86,13 @@ pub struct Row {
     pub photos_wall_s: f64,
     pub photos_cpu_s: Option<f64>,
     pub peak_mib: Option<f64>,
+    /// Stated standard error of the mass loss, % of the true mass loss
+    /// (NaN when not estimated).
+    pub mass_se_pct: f64,
+    /// Profile points with a stated standard error, and how many of them
+    /// lie within their 95 % interval of the true h(x).
+    pub profile_with_se: usize,
+    pub profile_covered: usize,
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -124,7 +132,7 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
             .collect::<Vec<_>>()
     );
     println!(
-        "{:<18} {:<7} {:>5} {:>6} {:>9} {:>20} {:>8} {:>8} {:>8} {:>15} {:>15} {:>8}",
+        "{:<18} {:<7} {:>5} {:>6} {:>9} {:>20} {:>8} {:>8} {:>8} {:>15} {:>15} {:>8} {:>8} {:>7}",
         "case",
         "backend",
         "MP",
@@ -136,7 +144,9 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
         "prof_mm",
         "align_s wall/cpu",
         "photos_s wall/cpu",
-        "peak_MiB"
+        "peak_MiB",
+        "mass_se%",
+        "hcov95%"
     );
     let mut rows = Vec::new();
     for spec in &cases {
@@ -197,13 +207,43 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
             let xs = &r.wear.profile.x_mm;
             let yb = bottom_curve(&t.before_contour_mm, xs);
             let ya = bottom_curve(&t.after_contour_mm, xs);
-            let (mut ss, mut n) = (0.0, 0usize);
-            for ((h, b), a) in r.wear.profile.wear_mm.iter().zip(&yb).zip(&ya) {
+            // Stated standard errors (contour stage run again for them;
+            // not in the timings above).
+            let frame = crate::photo::uncertainty::PairFrame::of_pair(
+                &r.scale,
+                &r.alignment,
+                params.wear.band_fraction,
+                t.width_mm,
+                t.density_g_per_mm3,
+            );
+            let unc = crate::photo::uncertainty::pair_uncertainty_of_photos(
+                &pair.before,
+                &pair.after,
+                &params.contour,
+                &params.contour,
+                &frame,
+                &r.wear.profile.x_mm,
+            )
+            .ok()
+            .flatten();
+            let wear_se = unc
+                .as_ref()
+                .map(|u| u.wear_se_mm.clone())
+                .unwrap_or_default();
+            let (mut ss, mut n, mut p_with, mut p_cov) = (0.0, 0usize, 0usize, 0usize);
+            for (k, ((h, b), a)) in r.wear.profile.wear_mm.iter().zip(&yb).zip(&ya).enumerate() {
                 if a.is_finite() && b.is_finite() {
                     ss += (h - (a - b)).powi(2);
                     n += 1;
+                    if let Some(se) = wear_se.get(k).filter(|v| v.is_finite()) {
+                        p_with += 1;
+                        p_cov += ((h - (a - b)).abs() <= Z95 * se) as usize;
+                    }
                 }
             }
+            let mass_se_pct = unc.as_ref().map_or(f64::NAN, |u| {
+                100.0 * u.mass_loss_se_mg / t.mass_loss_mg.abs()
+            });
             let prof = if n > 0 {
                 (ss / n as f64).sqrt()
             } else {
@@ -222,9 +262,12 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
                 photos_wall_s: wall,
                 photos_cpu_s: cpu,
                 peak_mib: super::peak_memory_mib(),
+                mass_se_pct,
+                profile_with_se: p_with,
+                profile_covered: p_cov,
             };
             println!(
-                "{:<18} {:<7} {:>5.2} {:>6} {:>9.4} {:>20} {:>+8.4} {:>+8.2} {:>8.4} {:>7.3}/{:<7} {:>7.3}/{:<7} {:>8}",
+                "{:<18} {:<7} {:>5.2} {:>6} {:>9.4} {:>20} {:>+8.4} {:>+8.2} {:>8.4} {:>7.3}/{:<7} {:>7.3}/{:<7} {:>8} {:>8.3} {:>7}",
                 row.case,
                 backend.name(),
                 row.megapixels,
@@ -239,6 +282,12 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
                 row.photos_wall_s,
                 opt(row.photos_cpu_s),
                 row.peak_mib.map_or("-".into(), |v| format!("{v:.0}")),
+                row.mass_se_pct,
+                if row.profile_with_se > 0 {
+                    format!("{:.1}", 100.0 * row.profile_covered as f64 / row.profile_with_se as f64)
+                } else {
+                    "-".into()
+                },
             );
             let _ = std::fs::remove_dir_all(&out);
             rows.push(row);
@@ -261,6 +310,24 @@ fn run_in(base: &std::path::Path, args: &Args) -> Result<()> {
             max(&|r| r.profile_rms_mm),
             opt(Some(max(&|r| r.align_cpu_s.unwrap_or(f64::NAN)))),
             opt(Some(max(&|r| r.photos_cpu_s.unwrap_or(f64::NAN)))),
+        );
+    }
+    let with_mass: Vec<&Row> = rows.iter().filter(|r| r.mass_se_pct.is_finite()).collect();
+    if !with_mass.is_empty() {
+        let covered = with_mass
+            .iter()
+            .filter(|r| r.mass_err_pct.abs() <= Z95 * r.mass_se_pct)
+            .count();
+        let (pw, pc) = rows.iter().fold((0, 0), |a, r| {
+            (a.0 + r.profile_with_se, a.1 + r.profile_covered)
+        });
+        println!(
+            "coverage of the 95 % intervals: mass loss {} of {} cases ({:.0} %), h(x) {:.1} % of {} profile points (target 90-98 %)",
+            covered,
+            with_mass.len(),
+            100.0 * covered as f64 / with_mass.len() as f64,
+            100.0 * pc as f64 / pw.max(1) as f64,
+            pw
         );
     }
     if let Some(p) = super::peak_memory_mib() {

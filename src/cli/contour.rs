@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::photo::{ContourParams, Method};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Chain to run.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -31,9 +31,14 @@ pub struct Args {
     /// A point inside the block, `COL,ROW` in px; found automatically if left out.
     #[arg(long, value_parser = parse_seed, allow_hyphen_values = true)]
     pub seed_px: Option<[f64; 2]>,
-    /// Output folder: contour.csv, contour.json and the stage images.
+    /// Output folder: contour.csv, contour.json (and the stage images with
+    /// --debug-images).
     #[arg(long)]
     pub out: PathBuf,
+    /// Also write one debug image per stage (stage_1_detect.png ...); they
+    /// cost more time than the chain itself on a large photo.
+    #[arg(long)]
+    pub debug_images: bool,
     #[command(flatten)]
     pub params: super::ParamsArg,
 }
@@ -57,7 +62,7 @@ pub fn run(args: &Args) -> Result<()> {
     let mut params = ContourParams {
         seed_px: args.seed_px,
         top_y_px: args.top_y,
-        debug_images: true,
+        debug_images: args.debug_images,
         ..ContourParams::default()
     };
     args.params.read()?.photo.apply(&mut params);
@@ -78,8 +83,38 @@ pub fn run(args: &Args) -> Result<()> {
     }
     // The range of --length-mm and --top-y inside the photo are the photo
     // stage's plausibility checks (src/photo/plausible.rs, docs/photo.md).
-    let dir =
-        crate::pipeline::contour::run_contour(&args.photo, args.length_mm, &params, &args.out)?;
+    let dir = write_contour(&args.photo, args.length_mm, &params, &args.out)?;
     println!("wrote {}", dir.display());
     Ok(())
+}
+
+/// `pipeline::contour::run_contour` with the standard error of the bottom
+/// in `contour.json`: `bottom_rms_se_mm`, the RMS of the per-point standard
+/// errors of the bottom points (`photo::uncertainty::bottom_rms_se_px`;
+/// null when not estimated). Nothing is written unless everything
+/// succeeded (staged output folder).
+fn write_contour(
+    photo: &Path,
+    length_mm: f64,
+    params: &ContourParams,
+    out: &Path,
+) -> Result<PathBuf> {
+    use crate::pipeline::contour::{contour_csv, contour_json, contour_of_photo_file};
+    let run = contour_of_photo_file(photo, length_mm, params)?;
+    let mut json = contour_json(&run, photo, length_mm);
+    let se =
+        crate::photo::uncertainty::bottom_rms_se_px(&run.output).map(|v| v / run.scaled.px_per_mm);
+    if let Some(o) = json.as_object_mut() {
+        o.insert("bottom_rms_se_mm".into(), serde_json::json!(se));
+    }
+    let dir = crate::io::OutDir::new(out)?;
+    dir.write("contour.csv", contour_csv(&run))?;
+    dir.write_json("contour.json", &json)?;
+    for (i, (name, img)) in run.output.stages.iter().enumerate() {
+        dir.write(
+            &format!("stage_{}_{}.png", i + 1, name),
+            crate::io::png_bytes(img, false)?,
+        )?;
+    }
+    dir.commit()
 }

@@ -39,6 +39,7 @@ mod scale;
 mod sobel;
 #[doc(hidden)]
 pub mod testscene;
+pub mod uncertainty;
 
 /// Median absolute deviation to standard deviation of a normal law
 /// (1 / Φ⁻¹(3/4)): the robust noise scale of every step of the chain.
@@ -55,7 +56,7 @@ pub use measure::{contour_in_mm, measure_contour, MeasuredContour, ScaleSource};
 pub use region::{components, fill_holes, grow_region, ComponentStats, Connectivity};
 pub use robust::{
     detect_block, detect_top_surface, detect_top_tilt, local_threshold, local_two_class,
-    refine_edges, remove_bottom_particles, BlockDetection, LocalClasses, RobustParams,
+    refine_edges, remove_bottom_particles, BlockDetection, LocalClasses, RobustParams, Z95,
 };
 pub use scale::{fit_walls, level_contour, pixel_to_mm, scale_to_mm, Scaled, WallLine};
 pub use sobel::sobel;
@@ -192,6 +193,15 @@ pub struct ContourOutput {
     pub top_col_px: f64,
     /// Seed point used `(column, row)`.
     pub seed_px: [f64; 2],
+    /// Standard error of each point of `pixel` along its normal, px
+    /// (robust chain, `robust/edge_se.rs`, Eq. (1)); NaN on the closing
+    /// along the top surface, which is not an edge; empty when not
+    /// estimated (paper chain, or no flat area to measure the noise on).
+    pub edge_se_px: Vec<f64>,
+    /// Correlation length of those errors along the contour, px: an
+    /// integral along the edge (an area) has the variance
+    /// `sum se_k^2 ell ds_k` (`robust/edge_se.rs`); NaN when not estimated.
+    pub edge_se_corr_px: f64,
 }
 
 /// Errors of the photo -> contour stage.

@@ -144,5 +144,7 @@ pub(crate) fn contour_paper(
         top_slope: 0.0,
         top_col_px: 0.5 * (b[0] + b[2]),
         seed_px: seed,
+        edge_se_px: Vec::new(),
+        edge_se_corr_px: f64::NAN,
     })
 }

@@ -247,14 +247,24 @@ mod tests {
         let mut x = 12345u64;
         let mask: Vec<bool> = (0..w * h)
             .map(|_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 (x >> 33) % 10 < 6
             })
             .collect();
         for seed in [0usize, 7 * w + 11, w * h - 1, 20 * w + 30] {
             let mut a = vec![false; w * h];
             let mut b = vec![false; w * h];
-            grow_region(w, h, Connectivity::Four, &mut a, [seed], |j| mask[j], |_| {});
+            grow_region(
+                w,
+                h,
+                Connectivity::Four,
+                &mut a,
+                [seed],
+                |j| mask[j],
+                |_| {},
+            );
             span_fill(w, h, &mut b, [seed], |j| mask[j]);
             assert_eq!(a, b, "seed {seed}");
             assert!(a.iter().filter(|&&v| v).count() > 0 || !mask[seed]);
@@ -265,7 +275,15 @@ mod tests {
         let border: Vec<usize> = (0..w * h)
             .filter(|&i| (i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1) && !mask[i])
             .collect();
-        grow_region(w, h, Connectivity::Four, &mut reached, border, |j| !mask[j], |_| {});
+        grow_region(
+            w,
+            h,
+            Connectivity::Four,
+            &mut reached,
+            border,
+            |j| !mask[j],
+            |_| {},
+        );
         let expect: Vec<bool> = reached.iter().map(|&r| !r).collect();
         assert_eq!(m, expect);
         assert_eq!(column_span(&mask, w), (0, w - 1));

@@ -132,9 +132,11 @@ pub(super) fn trim_board(
 ) {
     let margin = CHROMA_TOP_MARGIN_PX + CHROMA_TOP_MARGIN_SIGMAS * rp.edge_sigma_px as f64;
     let mut trimmed = region.to_vec();
-    for (i, v) in trimmed.iter_mut().enumerate() {
-        if *v && ((i / rwu) as f64) >= top.at((i % rwu) as f64) + margin && cue.board_like(i) {
-            *v = false;
+    for (r, row) in trimmed.chunks_exact_mut(rwu).enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            if *v && r as f64 >= top.at(c as f64) + margin && cue.board_like(r * rwu + c) {
+                *v = false;
+            }
         }
     }
     if !trimmed[seed_i] {
@@ -189,13 +191,14 @@ pub(super) struct ChromaPass<'a> {
 impl ChromaPass<'_> {
     /// Replace the luma edge points by chroma edge points where the chroma
     /// edge is needed (`chroma_edge_points`), then bridge the unmeasured
-    /// runs again between the merged measured points.
+    /// runs again between the merged measured points. Returns, per point,
+    /// whether it was placed on the chroma feature.
     pub fn apply(
         &self,
         occluded: &dyn Fn([f64; 2], [f64; 2]) -> bool,
         refined: &mut [[f64; 2]],
         measured: &mut [bool],
-    ) {
+    ) -> Vec<bool> {
         let base = self.base;
         let n = base.len();
         let normals = outward_normals(base);
@@ -203,8 +206,9 @@ impl ChromaPass<'_> {
         let skip: Vec<bool> = (0..n)
             .map(|i| !need[i] || occluded(base[i], normals[i]))
             .collect();
+        let mut from_chroma = vec![false; n];
         if skip.iter().all(|&s| s) {
-            return;
+            return from_chroma;
         }
         let (cp, cm) = self.chroma_points(&normals, &skip);
         for i in 0..n {
@@ -212,10 +216,12 @@ impl ChromaPass<'_> {
                 measured[i] = !skip[i] && cm[i];
                 if measured[i] {
                     refined[i] = cp[i];
+                    from_chroma[i] = true;
                 }
             }
         }
         bridge_unmeasured(refined, measured);
+        from_chroma
     }
 
     /// Edge points on the chroma feature (row-averaged along the bottom),

@@ -85,3 +85,15 @@ pub(super) fn bridge_unmeasured(out: &mut [[f64; 2]], measured: &[bool]) {
         }
     }
 }
+
+/// [`bridge_unmeasured`] for one value per vertex of a closed sequence:
+/// the non-finite values are interpolated linearly between the nearest
+/// finite ones on either side (unchanged if none is finite).
+pub(super) fn bridge_unmeasured_scalar(v: &mut [f64]) {
+    let measured: Vec<bool> = v.iter().map(|x| x.is_finite()).collect();
+    let mut pts: Vec<[f64; 2]> = v.iter().map(|&x| [x, 0.0]).collect();
+    bridge_unmeasured(&mut pts, &measured);
+    for (x, p) in v.iter_mut().zip(&pts) {
+        *x = p[0];
+    }
+}

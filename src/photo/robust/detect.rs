@@ -198,9 +198,11 @@ fn grey_splits(vals: &[f32]) -> Result<Vec<f32>, ContourError> {
     if max < ALL_BLACK_MAX_GREY {
         return Err(ContourError::AllBlack { max: max as f64 });
     }
+    // The 1st and 99th percentiles by selection (the values of a full sort).
     let mut sorted = vals.to_vec();
-    sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let (p1, p99) = (sorted[sorted.len() / 100], sorted[sorted.len() * 99 / 100]);
+    let (i1, i99) = (sorted.len() / 100, sorted.len() * 99 / 100);
+    let p1 = *sorted.select_nth_unstable_by(i1, |a, b| a.total_cmp(b)).1;
+    let p99 = *sorted.select_nth_unstable_by(i99, |a, b| a.total_cmp(b)).1;
     if p99 - p1 < MIN_CONTRAST_GREY {
         return Err(no_block(format!(
             "the image has no contrast (1st to 99th percentile grey {p1:.3} to {p99:.3})"

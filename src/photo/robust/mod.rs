@@ -94,6 +94,7 @@ mod closing;
 mod detect;
 mod edge;
 mod edge_peak;
+mod edge_se;
 mod normal_cdf;
 mod params;
 mod particles;
@@ -108,6 +109,7 @@ mod top;
 
 pub use detect::{detect_block, BlockDetection};
 pub use edge::refine_edges;
+pub use edge_se::Z95;
 pub use params::RobustParams;
 pub use particles::remove_bottom_particles;
 pub use threshold::{local_threshold, local_two_class, LocalClasses};
@@ -294,6 +296,7 @@ pub(crate) fn contour_robust(
     let model_sigma =
         ((rp.edge_sigma_px as f64).powi(2) + LENS_BLUR_SIGMA_PX.powi(2) + PIXEL_BOX_VARIANCE_PX2)
             .sqrt();
+    let mut from_chroma = Vec::new();
     let (mut refined, mut measured) = refine_edges(
         &smooth,
         &base,
@@ -313,16 +316,42 @@ pub(crate) fn contour_robust(
             particle_radius_px: prad,
             params: rp,
         };
-        pass.apply(&occluded, &mut refined, &mut measured);
+        from_chroma = pass.apply(&occluded, &mut refined, &mut measured);
     }
+    // 6c. Standard error of each edge point (`edge_se.rs`).
+    let smoothing = (rp.edge_sigma_px as f64, rp.offset_smoothing_px);
+    let se = edge_standard_errors(
+        &smooth,
+        cue.as_ref().map(|c| &c.feature),
+        &region,
+        top.row,
+        &base,
+        &refined,
+        &measured,
+        &from_chroma,
+        smoothing,
+    );
     // 7. Closing along the top surface line.
     let is_top = closing::top_zone(&base, &refined, &top, rp.edge_sigma_px as f64);
     let closed = closing::close_at_top(&refined, &is_top, &|c| top.at(c));
-    let points: Vec<[f64; 2]> = closed.iter().map(|&q| roi.photo_point(q)).collect();
+    let mut closed_se = se.as_ref().map(|se| carry_se(&refined, se, &closed));
+    let mut points: Vec<[f64; 2]> = closed.iter().map(|&q| roi.photo_point(q)).collect();
     if points.len() < MIN_OUTLINE_POINTS {
         return Err(no_block("the block outline is degenerate"));
     }
+    if points.first() == points.last() {
+        points.pop();
+        if let Some(v) = closed_se.as_mut() {
+            v.pop();
+        }
+    }
+    let first = points[0];
     let pixel = PixelContour::new(points);
+    if let Some(v) = closed_se.as_mut() {
+        if pixel.points[0] != first {
+            v.reverse();
+        }
+    }
     log.image("contour", || {
         let mut im = draw::gray_to_rgb(&smooth, 0.0, 1.0, false);
         let local: Vec<[f64; 2]> = pixel.points.iter().map(|&q| roi.roi_point(q)).collect();
@@ -345,7 +374,60 @@ pub(crate) fn contour_robust(
         top_slope: top.slope,
         top_col_px: top.col + roi.x0 as f64,
         seed_px: roi.photo_point([seed_local.0 as f64, seed_local.1 as f64]),
+        edge_se_px: closed_se.unwrap_or_default(),
+        edge_se_corr_px: if se.is_some() {
+            edge_se::correlation_length_px(smoothing.0, smoothing.1)
+        } else {
+            f64::NAN
+        },
     })
+}
+
+/// Step 6c: the standard error of each refined point (`edge_se.rs`), on
+/// the luma, or on the chroma feature where the point was placed on it;
+/// `None` without a flat area to measure the noise on.
+#[allow(clippy::too_many_arguments)]
+fn edge_standard_errors(
+    smooth: &GrayF32,
+    feature: Option<&GrayF32>,
+    region: &[bool],
+    top_row: f64,
+    base: &[[f64; 2]],
+    refined: &[[f64; 2]],
+    measured: &[bool],
+    from_chroma: &[bool],
+    smoothing: (f64, f64),
+) -> Option<Vec<f64>> {
+    let normals = edge::outward_normals(base);
+    let chroma = |i: usize| from_chroma.get(i).copied().unwrap_or(false);
+    let sd = edge_se::second_difference_sd(smooth, region, top_row)?;
+    let luma_m: Vec<bool> = (0..base.len()).map(|i| measured[i] && !chroma(i)).collect();
+    let mut se = edge_se::edge_point_se(smooth, refined, &normals, &luma_m, sd, smoothing);
+    if let Some(f) = feature.filter(|_| from_chroma.iter().any(|&c| c)) {
+        let chroma_m: Vec<bool> = (0..base.len()).map(|i| measured[i] && chroma(i)).collect();
+        if let Some(sdc) = edge_se::second_difference_sd(f, region, top_row) {
+            let sc = edge_se::edge_point_se(f, refined, &normals, &chroma_m, sdc, smoothing);
+            for (i, v) in se.iter_mut().enumerate() {
+                if chroma(i) {
+                    *v = sc[i];
+                }
+            }
+        }
+    }
+    Some(se)
+}
+
+/// The standard errors of the refined points carried to the closed
+/// contour: a closed point that is a refined point (bit for bit: the
+/// closing copies them) takes its value, the closing along the top NaN.
+fn carry_se(refined: &[[f64; 2]], se: &[f64], closed: &[[f64; 2]]) -> Vec<f64> {
+    let key = |p: &[f64; 2]| (p[0].to_bits(), p[1].to_bits());
+    let by_point: std::collections::HashMap<(u64, u64), f64> =
+        refined.iter().map(key).zip(se.iter().copied()).collect();
+    closed
+        .iter()
+        .map(|p| by_point.get(&key(p)).copied().unwrap_or(f64::NAN))
+        .collect()
 }
 
 /// The outer outline of the region (marching squares on the binary region),

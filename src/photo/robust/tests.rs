@@ -437,3 +437,81 @@ fn refined_disc_edge_has_the_true_radius() {
         "mean {mean} worst {worst}"
     );
 }
+
+/// Monte Carlo check of the per-point standard error (`edge_se.rs`,
+/// Eq. (1)): a dark disc (radius 60.3 px, contrast 0.7, blurred by the
+/// pixel box) with white Gaussian noise of 0.05 per pixel, smoothed and
+/// refined as in the chain (smoothing 1 px, offsets 1.5 vertices); over 8
+/// noise draws the RMS scatter of the radial errors about their mean (the
+/// curvature bias, ~0.01 px) matches the RMS of the stated standard errors
+/// within 25 % (the estimate is first order; 8 x ~380 correlated points
+/// give the scatter to ~5 %), and 90-98 % of the points lie within the
+/// 95 % interval about the mean.
+#[test]
+fn edge_standard_error_matches_the_scatter_of_noisy_edges() {
+    let (cx, cy, rad, size) = (80.2, 79.7, 60.3, 160u32);
+    let clean = GrayF32::from_fn(size, size, |c, r| {
+        let mut a = 0.0;
+        for j in 0..4 {
+            for i in 0..4 {
+                let x = c as f64 - 0.5 + (i as f64 + 0.5) / 4.0;
+                let y = r as f64 - 0.5 + (j as f64 + 0.5) / 4.0;
+                if (x - cx).powi(2) + (y - cy).powi(2) < rad * rad {
+                    a += 1.0;
+                }
+            }
+        }
+        image::Luma([0.8 - 0.7 * (a / 16.0) as f32])
+    });
+    let region: Vec<bool> = (0..size * size)
+        .map(|i| {
+            let (c, r) = ((i % size) as f64, (i / size) as f64);
+            (c - cx).powi(2) + (r - cy).powi(2) < rad * rad
+        })
+        .collect();
+    let base: Vec<[f64; 2]> = (0..380)
+        .map(|k| {
+            let t = k as f64 / 380.0 * std::f64::consts::TAU;
+            [cx + (rad + 1.0) * t.cos(), cy - (rad + 1.0) * t.sin()]
+        })
+        .collect();
+    let normals = super::edge::outward_normals(&base);
+    let mut state = 99u64;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64).max(1e-300)
+    };
+    let (mut err2, mut se2, mut inside, mut count) = (0.0, 0.0, 0usize, 0usize);
+    for _ in 0..8 {
+        let mut noisy = clean.clone();
+        for v in noisy.iter_mut() {
+            let (u, w) = (uniform(), uniform());
+            *v += (0.05 * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * w).cos()) as f32;
+        }
+        let sm = gaussian(&noisy, 1.0);
+        let (pts, measured) = refine_edges(&sm, &base, 5.0, 1.5, 1.2, &|_, _| false);
+        let sd = super::edge_se::second_difference_sd(&sm, &region, 0.0).unwrap();
+        let se = super::edge_se::edge_point_se(&sm, &pts, &normals, &measured, sd, (1.0, 1.5));
+        let errs: Vec<f64> = pts
+            .iter()
+            .map(|p| ((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt() - rad)
+            .collect();
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        for (e, s) in errs.iter().zip(&se) {
+            assert!(s.is_finite() && *s > 0.0);
+            err2 += (e - mean).powi(2);
+            se2 += s * s;
+            inside += ((e - mean).abs() <= Z95 * s) as usize;
+            count += 1;
+        }
+    }
+    let (scatter, stated) = ((err2 / count as f64).sqrt(), (se2 / count as f64).sqrt());
+    let coverage = inside as f64 / count as f64;
+    assert!(
+        (stated / scatter - 1.0).abs() < 0.25,
+        "stated {stated:.4} px vs scatter {scatter:.4} px"
+    );
+    assert!((0.90..=0.98).contains(&coverage), "coverage {coverage:.3}");
+}
