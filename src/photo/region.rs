@@ -175,7 +175,7 @@ pub(crate) fn span_fill(
             while r + 1 < row + w && open(reached, r + 1) {
                 r += 1;
             }
-            reached[l..=r].iter_mut().for_each(|v| *v = true);
+            reached[l..=r].fill(true);
             let y = row / w;
             for ny in [y.wrapping_sub(1), y + 1] {
                 if ny >= h {
