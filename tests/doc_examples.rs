@@ -236,10 +236,7 @@ fn bare(t: &str) -> &str {
 /// Wrong paths in pages this test cannot fix (another stage's page): each
 /// is printed, and the test fails once the path exists or is no longer
 /// named, so that the entry is removed. (page, path as written)
-const PENDING: &[(&str, &str)] = &[
-    // the robust chain is a folder, src/photo/robust/ (mod.rs documents it)
-    ("docs/photo.md", "src/photo/robust.rs"),
-];
+const PENDING: &[(&str, &str)] = &[];
 
 const REPO_DIRS: [&str; 4] = ["samples/", "docs/", "tests/", "src/"];
 

@@ -19,8 +19,8 @@ use treadwear::identify::{fit_yeoh, Mode, TestPoint, YeohFitParams};
 use treadwear::material::Yeoh;
 use treadwear::pipeline::fit::{fit_yeoh_file, read_test_points};
 
-/// Treloar (1944), Trans. Faraday Soc. 40, 59, as in `data/treloar-1944.csv`
-/// of the project brief (copied so the test runs on a clean clone).
+/// Treloar (1944), Trans. Faraday Soc. 40, 59, the same data as
+/// `samples/treloar-1944.csv` (kept inline so the test states its input).
 const TRELOAR: &str = "\
 # Treloar, L.R.G. (1944) Stress-strain data for vulcanised rubber under various types of deformation.
 # Trans. Faraday Soc. 40, 59, doi:10.1039/tf9444000059. Measured data (8% sulphur natural rubber, 20 degC).
