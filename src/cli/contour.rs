@@ -100,6 +100,8 @@ fn write_contour(
     out: &Path,
 ) -> Result<PathBuf> {
     use crate::pipeline::contour::{contour_csv, contour_json, contour_of_photo_file};
+    // The output target first: an existing file is refused before the work.
+    let dir = crate::io::OutDir::new(out)?;
     let run = contour_of_photo_file(photo, length_mm, params)?;
     let mut json = contour_json(&run, photo, length_mm);
     let se =
@@ -107,7 +109,6 @@ fn write_contour(
     if let Some(o) = json.as_object_mut() {
         o.insert("bottom_rms_se_mm".into(), serde_json::json!(se));
     }
-    let dir = crate::io::OutDir::new(out)?;
     dir.write("contour.csv", contour_csv(&run))?;
     dir.write_json("contour.json", &json)?;
     for (i, (name, img)) in run.output.stages.iter().enumerate() {
