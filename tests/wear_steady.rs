@@ -30,8 +30,12 @@ fn small_test(
         run_factors: Vec::new(),
         algorithm,
         density_g_per_mm3: 1.12e-3,
+        // The line search of the commit the golden figures below were
+        // printed on: `stagnation = 0` is that rule bit for bit (a
+        // backtracked step is only accepted when it lowers the residual).
         solver: Params {
             keep_frames: false,
+            stagnation: 0.0,
             ..Params::default()
         },
         remesh: RemeshParams {
