@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::photo::{ContourParams, Method};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Chain to run.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -83,39 +83,8 @@ pub fn run(args: &Args) -> Result<()> {
     }
     // The range of --length-mm and --top-y inside the photo are the photo
     // stage's plausibility checks (src/photo/plausible.rs, docs/photo.md).
-    let dir = write_contour(&args.photo, args.length_mm, &params, &args.out)?;
+    let dir =
+        crate::pipeline::contour::run_contour(&args.photo, args.length_mm, &params, &args.out)?;
     println!("wrote {}", dir.display());
     Ok(())
-}
-
-/// `pipeline::contour::run_contour` with the standard error of the bottom
-/// in `contour.json`: `bottom_rms_se_mm`, the RMS of the per-point standard
-/// errors of the bottom points (`photo::uncertainty::bottom_rms_se_px`;
-/// null when not estimated). Nothing is written unless everything
-/// succeeded (staged output folder).
-fn write_contour(
-    photo: &Path,
-    length_mm: f64,
-    params: &ContourParams,
-    out: &Path,
-) -> Result<PathBuf> {
-    use crate::pipeline::contour::{contour_csv, contour_json, contour_of_photo_file};
-    // The output target first: an existing file is refused before the work.
-    let dir = crate::io::OutDir::new(out)?;
-    let run = contour_of_photo_file(photo, length_mm, params)?;
-    let mut json = contour_json(&run, photo, length_mm);
-    let se =
-        crate::photo::uncertainty::bottom_rms_se_px(&run.output).map(|v| v / run.scaled.px_per_mm);
-    if let Some(o) = json.as_object_mut() {
-        o.insert("bottom_rms_se_mm".into(), serde_json::json!(se));
-    }
-    dir.write("contour.csv", contour_csv(&run))?;
-    dir.write_json("contour.json", &json)?;
-    for (i, (name, img)) in run.output.stages.iter().enumerate() {
-        dir.write(
-            &format!("stage_{}_{}.png", i + 1, name),
-            crate::io::png_bytes(img, false)?,
-        )?;
-    }
-    dir.commit()
 }

@@ -80,6 +80,10 @@ pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_jso
         walls.insert(k.clone(), serde_json::json!(v));
     }
     let total: f64 = run.output.stage_wall_s.iter().map(|s| s.1).sum();
+    // The RMS of the per-point standard errors of the bottom points
+    // (`photo::uncertainty::bottom_rms_se_px`), in mm; null when not estimated.
+    let bottom_rms_se_mm =
+        crate::photo::uncertainty::bottom_rms_se_px(&run.output).map(|v| v / run.scaled.px_per_mm);
     serde_json::json!({
         "photo": photo.display().to_string(),
         "method": run.method.name(),
@@ -94,6 +98,7 @@ pub fn contour_json(run: &ContourRun, photo: &Path, length_mm: f64) -> serde_jso
         "block_mask_bbox": run.output.block_mask_bbox,
         "n_points": run.scaled.contour.points.len(),
         "area_mm2": run.scaled.contour.area(),
+        "bottom_rms_se_mm": bottom_rms_se_mm,
         "stage_wall_s": walls,
         "total_wall_s": total,
     })
